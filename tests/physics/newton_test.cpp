@@ -32,7 +32,9 @@ TEST_P(NewtonLaw, GradientAndHessianMatchFiniteDifferencesOfTheEnergy) {
   const PileEnergy energy(p, md.plan.world.law, md.plan.world.gravity);
   Eigen::VectorXd u = Eigen::VectorXd::LinSpaced(energy.dofs(), -1.0, 1.0) * 2e-9;
   const Eigen::VectorXd g = energy.gradient(u, list.pairs());
-  const Eigen::SparseMatrix<double> h = energy.hessian(u, list.pairs());
+  HessianPattern pattern = energy.hessianPattern(list.pairs());
+  energy.hessian(u, list.pairs(), pattern);
+  const Eigen::SparseMatrix<double> h = pattern.lower.selfadjointView<Eigen::Lower>();
   const double weight = p.mass.back() * md.plan.world.gravity;
   const double stiffness = md.plan.derived.linearStiffness;
   const double step = 1e-11;  // m, against overlaps of about 1e-7 m

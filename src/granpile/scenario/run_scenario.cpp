@@ -113,6 +113,8 @@ nlohmann::json summaryJson(const RunOutcome& o) {
                             {"minimum_verified", o.relax.minimumVerified},
                             {"negative_curvature_escapes", o.relax.negativeCurvatureEscapes},
                             {"residual_from_positions", o.relax.residualFromPositions},
+                            {"factorisations", o.relax.factorisations},
+                            {"cg_iterations", o.relax.cgIterations},
                             {"residuals", o.relax.newtonResiduals}}
            : nlohmann::json(nullptr)},
       {"n_particles", o.particles.size()},

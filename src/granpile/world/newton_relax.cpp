@@ -1,20 +1,29 @@
 // relax.method = "newton": the static state as a minimum of the potential energy.
 //
-// Each iteration solves (H + mu M) dx = -grad Pi with the exact sparse Hessian H (pile_energy.hpp)
-// by a sparse LDL^T factorisation, M the masses. mu is a Levenberg-Marquardt shift: it makes the
-// first steps from the untouched lattice (where H = 0) short gravity-driven moves, grows when a
-// step fails to lower Pi or would move a grain further than the Verlet skin (a trust region: no
-// jumping through a neighbour into a lower state), and shrinks by 10 after each success, so that
-// near the solution the steps are pure Newton steps and converge quadratically. Contacts that open
-// or close change H from one iteration to the next: the active set is simply the overlaps of the
-// current state. At the end the factorisation of H itself must have all pivots D > 0 (Sylvester's
-// inertia: a positive definite H, a true minimum). Otherwise the state is a saddle: inverse
-// iteration on (H + sigma M)^-1 M finds the direction of most negative curvature, a line search
-// along it lowers Pi, and the minimisation starts again.
+// Each iteration is a semismooth Newton step: the direction solves H d = -grad Pi with the exact
+// sparse Hessian H of the current contacts (pile_energy.hpp), whose set changes as contacts open
+// and close. A contact that the step closes or opens is only seen by the next iteration, so the
+// energy may rise for a step or two while the contact set settles: a step is taken whole when Pi
+// ends below the highest of the last few energies (the non-monotone rule of Grippo, Lampariello
+// and Lucidi, SIAM J. Numer. Anal. 23, 707 (1986)), and otherwise halved until Pi drops. A trust
+// region of one Verlet skin keeps any grain from jumping through a neighbour.
+//
+// The linear solves reuse work: H changes by the few contacts that opened or closed, so the last
+// sparse LDL^T factorisation preconditions conjugate gradients on the new H, to a tolerance that
+// tightens with the residual (an inexact Newton method). Only when that fails to converge within
+// a few iterations is H factorised anew, with the smallest shift mu M (M the masses) that makes
+// it positive definite where a grain has lost its contacts.
+//
+// At the end the factorisation of H itself must have all pivots D > 0 (Sylvester's inertia: a
+// positive definite H, a true minimum). Otherwise the state is a saddle: inverse iteration on
+// (H + sigma M)^-1 M finds the direction of most negative curvature, a line search along it
+// lowers Pi, and the minimisation starts again.
 
+#include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <cmath>
+#include <deque>
 #include <numbers>
 
 #include "granpile/world/pile_energy.hpp"
@@ -24,40 +33,93 @@ namespace granpile {
 namespace {
 
 using SparseMatrix = Eigen::SparseMatrix<double>;
-using Factorisation = Eigen::SimplicialLDLT<SparseMatrix>;
+using Factorisation = Eigen::SimplicialLDLT<SparseMatrix, Eigen::Lower>;
 
-constexpr int kMaxShiftTries = 80;           // mu doublings before an iteration gives up
-constexpr double kShiftGrow = 4.0;           // mu after a failed step
-constexpr double kShiftShrink = 0.1;         // mu after a successful one
-constexpr int kInverseIterations = 40;       // for the negative-curvature direction
-constexpr int kMaxEscapes = 20;              // saddles left before the run gives up
-constexpr double kWarmStartResidual = 1e-3;  // the linear warm start stops here
-constexpr double kTouchingGap = 1e-6;        // gaps below this fraction of the skin: touching
+constexpr int kMaxCgIterations = 6;           // beyond this, factorise H anew
+constexpr double kShiftGrow = 4.0;            // mu while H + mu M is not positive definite
+constexpr int kEnergyMemory = 5;              // the non-monotone rule's reference energies
+constexpr double kSufficientDecrease = 1e-4;  // Armijo's constant
+constexpr int kMaxHalvings = 50;              // a step shorter than 2^-50 of Newton's: give up
+constexpr int kInverseIterations = 40;        // for the negative-curvature direction
+constexpr int kMaxEscapes = 20;               // saddles left before the run gives up
+constexpr double kWarmStartResidual = 1e-3;   // the linear warm start stops here
+constexpr double kTouchingGap = 1e-6;         // gaps below this fraction of the skin: touching
 
 SparseMatrix shifted(const SparseMatrix& h, const Eigen::VectorXd& mass, double mu) {
-  SparseMatrix a = h;  // the pattern holds the whole diagonal (PileEnergy::hessian)
+  SparseMatrix a = h;  // the pattern holds the whole diagonal (PileEnergy::hessianPattern)
   a.diagonal() += mu * mass;
   return a;
 }
 
-// A sparse LDL^T whose fill-reducing ordering is computed once per pattern (the Hessian's
-// pattern changes only with the neighbour list).
-class PatternedFactorisation {
+// Eigen's preconditioner interface around a factorisation made for an earlier Hessian.
+class EarlierFactorisation {
  public:
-  // True when the factorisation exists and every pivot is positive: positive definite.
-  bool positive(const SparseMatrix& a, long patternId) {
+  void use(const Factorisation& f) { f_ = &f; }
+  template <class Matrix>
+  EarlierFactorisation& analyzePattern(const Matrix&) {
+    return *this;
+  }
+  template <class Matrix>
+  EarlierFactorisation& factorize(const Matrix&) {
+    return *this;
+  }
+  template <class Matrix>
+  EarlierFactorisation& compute(const Matrix&) {
+    return *this;
+  }
+  Eigen::VectorXd solve(const Eigen::VectorXd& b) const { return f_->solve(b); }
+  Eigen::ComputationInfo info() const { return Eigen::Success; }
+
+ private:
+  const Factorisation* f_ = nullptr;
+};
+
+// Newton directions and the factorisations behind them; the fill-reducing ordering is computed
+// once per pattern (the Hessian's pattern changes only with the neighbour list).
+class DirectionSolver {
+ public:
+  // True when a^-1 exists and every pivot is positive: a positive definite `a`.
+  bool factorise(const SparseMatrix& a, long patternId) {
     if (patternId != pattern_) {
       f_.analyzePattern(a);
       pattern_ = patternId;
     }
     f_.factorize(a);
-    return f_.info() == Eigen::Success && a.rows() > 0 && f_.vectorD().minCoeff() > 0.0;
+    ++factorisations_;
+    valid_ = f_.info() == Eigen::Success && a.rows() > 0 && f_.vectorD().minCoeff() > 0.0;
+    return valid_;
   }
   Eigen::VectorXd solve(const Eigen::VectorXd& b) const { return f_.solve(b); }
+
+  // A descent direction d with H d = -g to a relative residual `tolerance`: by conjugate
+  // gradients on the last factorisation where they converge, else by a new factorisation of
+  // H + mu M with the smallest positive definite shift mu from 0, `shiftScale`, 4 shiftScale, ...
+  Eigen::VectorXd direction(const SparseMatrix& h, long patternId, const Eigen::VectorXd& g,
+                            double tolerance, const Eigen::VectorXd& mass, double shiftScale) {
+    if (valid_) {
+      Eigen::ConjugateGradient<SparseMatrix, Eigen::Lower, EarlierFactorisation> cg;
+      cg.preconditioner().use(f_);
+      cg.setMaxIterations(kMaxCgIterations);
+      cg.setTolerance(tolerance);
+      cg.compute(h);
+      Eigen::VectorXd d = cg.solve(-g);
+      cgIterations_ += cg.iterations();
+      if (cg.info() == Eigen::Success && d.dot(g) < 0.0) return d;
+    }
+    for (double mu = 0.0; !factorise(mu == 0.0 ? h : shifted(h, mass, mu), patternId);) {
+      mu = mu == 0.0 ? shiftScale : mu * kShiftGrow;
+    }
+    return -solve(g);
+  }
+  long factorisations() const { return factorisations_; }
+  long cgIterations() const { return cgIterations_; }
 
  private:
   Factorisation f_;
   long pattern_ = -1;
+  bool valid_ = false;
+  long factorisations_ = 0;
+  long cgIterations_ = 0;
 };
 
 }  // namespace
@@ -89,11 +151,20 @@ RelaxResult Simulation::relaxByNewton(const CheckCallback& onCheck) {
   };
 
   RelaxResult result;
-  PatternedFactorisation factorisation;
+  DirectionSolver solver;
+  HessianPattern h;
+  long hPattern = -1;  // the neighbour-list build h was made for
+  const auto assemble = [&](const Eigen::VectorXd& x, double touchingGap) {
+    if (hPattern != neighbors_.builds()) {
+      h = energy->hessianPattern(neighbors_.pairs());
+      hPattern = neighbors_.builds();
+    }
+    energy->hessian(x, neighbors_.pairs(), h, touchingGap, touching);
+  };
   Eigen::VectorXd x = Eigen::VectorXd::Zero(exact.dofs());  // displacements
   neighbors_.update(p);
   double pi = energy->energy(x, neighbors_.pairs());
-  double mu = baseShift;
+  std::deque<double> recent{pi};  // the last accepted energies
   // The state check recomputes the forces from the absolute positions X + u, whose grid of
   // about 1e-17 m limits that residual to a few 1e-9 of a weight; the iteration's own residual
   // (displacement form, pile_energy.hpp) is the one that converged, and the check reports it.
@@ -102,6 +173,8 @@ RelaxResult Simulation::relaxByNewton(const CheckCallback& onCheck) {
     result.last = check();
     result.residualFromPositions = result.last.maxResidual;
     result.last.maxResidual = result.newtonResiduals.back();
+    result.factorisations = solver.factorisations();
+    result.cgIterations = solver.cgIterations();
     return result;
   };
   while (true) {
@@ -111,20 +184,16 @@ RelaxResult Simulation::relaxByNewton(const CheckCallback& onCheck) {
     if (energy != &exact && residual < kWarmStartResidual) {
       energy = &exact;
       pi = energy->energy(x, neighbors_.pairs());
-      mu = baseShift;
+      recent.assign(1, pi);
       continue;
     }
     if (onCheck && !onCheck(check())) return finish(RelaxEnding::Stopped);
     // The first step sees the touching lattice contacts as closed, with the stiffness dt was
     // derived for, k = (m/2)(pi/(50 dt))^2: from the untouched lattice it is then the elastic
     // lattice's response to gravity instead of a blind step.
-    const long hPattern = neighbors_.builds();  // the pairs h was assembled for
-    const SparseMatrix h =
-        result.newtonResiduals.size() == 1
-            ? energy->hessian(x, neighbors_.pairs(), kTouchingGap * settings_.skin, touching)
-            : energy->hessian(x, neighbors_.pairs());
+    assemble(x, result.newtonResiduals.size() == 1 ? kTouchingGap * settings_.skin : 0.0);
     if (residual < settings_.residual) {
-      if (factorisation.positive(h, hPattern)) {
+      if (solver.factorise(h.lower, hPattern)) {
         result.minimumVerified = true;
         return finish(RelaxEnding::Static);
       }
@@ -133,10 +202,10 @@ RelaxResult Simulation::relaxByNewton(const CheckCallback& onCheck) {
       // shift that makes H + sigma M positive definite.
       // sigma within a factor 2 above -lambda_min, so that the iteration converges fast.
       double sigma = 1e-12 * baseShift;
-      while (!factorisation.positive(shifted(h, mass, sigma), hPattern)) sigma *= 2.0;
+      while (!solver.factorise(shifted(h.lower, mass, sigma), hPattern)) sigma *= 2.0;
       Eigen::VectorXd v = Eigen::VectorXd::LinSpaced(x.size(), 1.0, 2.0);
       for (int k = 0; k < kInverseIterations; ++k) {
-        v = factorisation.solve(mass.cwiseProduct(v));
+        v = solver.solve(mass.cwiseProduct(v));
         v /= v.cwiseAbs().maxCoeff();
       }
       // Step along +-v, doubling from a thousandth of the skin until Pi drops.
@@ -155,47 +224,40 @@ RelaxResult Simulation::relaxByNewton(const CheckCallback& onCheck) {
         }
       }
       if (!escaped) moveTo(x);
+      recent.assign(1, pi);
       ++result.negativeCurvatureEscapes;
-      mu = baseShift;
       continue;
     }
     if (step_ >= settings_.maxSteps) return finish(RelaxEnding::StepLimit);
     ++step_;
-    // A pure Newton step first (mu = 0) where H is positive definite; otherwise, or if it fails,
-    // Levenberg-Marquardt: shift until the step lowers Pi (or, at round-off level, the residual).
+    // Inexact Newton: the linear solve's tolerance tightens with the residual, so that the
+    // convergence stays quadratic.
+    const Eigen::VectorXd d = solver.direction(
+        h.lower, hPattern, g, std::min(1e-2, 1e-2 * residual), mass, 1e-6 * baseShift);
+    const double slope = g.dot(d);
+    const double reference = *std::max_element(recent.begin(), recent.end());
+    double t = std::min(1.0, settings_.skin / d.cwiseAbs().maxCoeff());
     bool accepted = false;
-    bool pure = true;
-    for (int tries = 0; tries < kMaxShiftTries && !accepted; ++tries, pure = false) {
-      const SparseMatrix a = pure ? h : shifted(h, mass, mu);
-      if (!factorisation.positive(a, hPattern)) {
-        if (!pure) mu = std::max(mu * kShiftGrow, baseShift);
-        continue;
-      }
-      const Eigen::VectorXd dx = factorisation.solve(g);
-      if (dx.cwiseAbs().maxCoeff() > settings_.skin) {  // trust region: no jumps through grains
-        if (!pure) mu = std::max(mu * kShiftGrow, baseShift);
-        continue;
-      }
-      const Eigen::VectorXd trialX = x - dx;
+    for (int halvings = 0; halvings <= kMaxHalvings && !accepted; ++halvings, t *= 0.5) {
+      const Eigen::VectorXd trialX = x + t * d;
       moveTo(trialX);
       const double trial = energy->energy(trialX, neighbors_.pairs());
-      // Near the solution the energy drop is far below its round-off: then the residual decides.
+      // Near the solution the energy change is below its round-off: the full step is then taken.
       const bool flat = std::abs(trial - pi) <= 1e-10 * std::abs(pi);
-      if (trial < pi ||
-          (flat && residualOf(energy->gradient(trialX, neighbors_.pairs())) < residual)) {
+      const double bound = (halvings == 0 ? reference : pi) + kSufficientDecrease * t * slope;
+      if (trial <= bound || (halvings == 0 && flat)) {
         x = trialX;
         pi = trial;
         accepted = true;
-        if (!pure) mu *= kShiftShrink;
-      } else {
-        moveTo(x);
-        if (!pure) mu = std::max(mu * kShiftGrow, baseShift);
       }
     }
     if (!accepted) {
+      moveTo(x);
       result.reason = "the Newton iteration found no step that lowers the energy";
       return finish(RelaxEnding::Aborted);
     }
+    recent.push_back(pi);
+    if (recent.size() > kEnergyMemory) recent.pop_front();
   }
 }
 

@@ -2,7 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <type_traits>
 
 #include "granpile/core/errors.hpp"
@@ -40,15 +42,16 @@ void PileEnergy::place(const Eigen::VectorXd& u, ParticleStore& p) const {
   for (const std::size_t i : mobile_) p.position[i] = reference_[i] + displacement(u, i);
 }
 
-// fn(pair, n, distance, elastic force, tangent stiffness, energy) for every overlap, and with
-// zero force and energy and stiffness `touching` for every gap below `touchingGap`.
+// fn for every overlap, and with zero force and energy and stiffness `touching` for every gap
+// below `touchingGap`.
 template <class Fn>
 void PileEnergy::forEachContact(const Eigen::VectorXd& u, std::span<const IndexPair> pairs, Fn&& fn,
                                 double touchingGap, double touching) const {
   std::visit(
       [&](const auto& l) {
         if constexpr (!std::is_same_v<std::decay_t<decltype(l)>, AreaLaw>) {
-          for (const IndexPair pair : pairs) {
+          for (std::size_t k = 0; k < pairs.size(); ++k) {
+            const IndexPair pair = pairs[k];
             // delta = R - |d| = -(|X_ij|^2 - R^2 + 2 X_ij.u_ij + u_ij^2)/(R + |d|): the first
             // term is a constant of the pair (its round-off is the same at every call), the rest
             // are small numbers with all their digits.
@@ -61,11 +64,11 @@ void PileEnergy::forEachContact(const Eigen::VectorXd& u, std::span<const IndexP
                                    (2.0 * dot(lattice, du) + dot(du, du))) /
                                  (reach + dist);
             if (!(delta > 0.0)) {
-              if (delta > -touchingGap) fn(pair, (1.0 / dist) * d, dist, 0.0, touching, 0.0);
+              if (delta > -touchingGap) fn(k, (1.0 / dist) * d, dist, 0.0, touching, 0.0);
               continue;
             }
             const NormalForce f = l.evaluate(delta, 0.0);
-            fn(pair, (1.0 / dist) * d, dist, f.magnitude, l.elasticStiffness(delta), f.energy);
+            fn(k, (1.0 / dist) * d, dist, f.magnitude, l.elasticStiffness(delta), f.energy);
           }
         }
       },
@@ -78,8 +81,8 @@ double PileEnergy::energy(const Eigen::VectorXd& u, std::span<const IndexPair> p
     total += mass_[static_cast<Eigen::Index>(2 * k)] * gravity_ *
              u[static_cast<Eigen::Index>(2 * k + 1)];
   }
-  forEachContact(u, pairs,
-                 [&](IndexPair, Vec2, double, double, double, double energy) { total += energy; });
+  forEachContact(
+      u, pairs, [&](std::size_t, Vec2, double, double, double, double energy) { total += energy; });
   return total;
 }
 
@@ -93,58 +96,84 @@ Eigen::VectorXd PileEnergy::gradient(const Eigen::VectorXd& u,
     g[unknown_[i]] += v.x;
     g[unknown_[i] + 1] += v.z;
   };
-  forEachContact(u, pairs, [&](IndexPair pair, Vec2 n, double, double f, double, double) {
-    add(pair.i, f * n);
-    add(pair.j, -f * n);
+  forEachContact(u, pairs, [&](std::size_t k, Vec2 n, double, double f, double, double) {
+    add(pairs[k].i, f * n);
+    add(pairs[k].j, -f * n);
   });
   return g;
 }
 
-Eigen::SparseMatrix<double> PileEnergy::hessian(const Eigen::VectorXd& u,
-                                                std::span<const IndexPair> pairs,
-                                                double touchingGap, double touching) const {
-  // The pattern depends on the candidate pairs only (zeros where a pair does not touch), so
-  // that a factorisation can keep its ordering while the neighbour list stays the same.
+HessianPattern PileEnergy::hessianPattern(std::span<const IndexPair> pairs) const {
   std::vector<Eigen::Triplet<double>> entries;
-  for (Eigen::Index k = 0; k < dofs(); ++k) entries.emplace_back(k, k, 0.0);
+  for (Eigen::Index k = 0; k < dofs(); k += 2) {
+    entries.emplace_back(k, k, 0.0);
+    entries.emplace_back(k + 1, k, 0.0);
+    entries.emplace_back(k + 1, k + 1, 0.0);
+  }
   for (const IndexPair pair : pairs) {
     const long ui = unknown_[pair.i], uj = unknown_[pair.j];
     if (ui < 0 || uj < 0) continue;
     for (int a = 0; a < 2; ++a) {
-      for (int c = 0; c < 2; ++c) {
-        entries.emplace_back(ui + a, uj + c, 0.0);
-        entries.emplace_back(uj + a, ui + c, 0.0);
-      }
+      for (int c = 0; c < 2; ++c)
+        entries.emplace_back(std::max(ui, uj) + a, std::min(ui, uj) + c, 0.0);
     }
   }
-  const auto block = [&](long row, long col, const double(&b)[2][2], double sign) {
-    for (int a = 0; a < 2; ++a) {
-      for (int c = 0; c < 2; ++c) entries.emplace_back(row + a, col + c, sign * b[a][c]);
+  HessianPattern h;
+  h.lower.resize(dofs(), dofs());
+  h.lower.setFromTriplets(entries.begin(), entries.end());
+  const auto slot = [&](long row, long col) {
+    const int* begin = h.lower.innerIndexPtr() + h.lower.outerIndexPtr()[col];
+    const int* end = h.lower.innerIndexPtr() + h.lower.outerIndexPtr()[col + 1];
+    return static_cast<int>(std::lower_bound(begin, end, row) - h.lower.innerIndexPtr());
+  };
+  h.selfSlot.reserve(mobile_.size());
+  for (long k = 0; k < dofs(); k += 2)
+    h.selfSlot.push_back({slot(k, k), slot(k + 1, k), slot(k + 1, k + 1)});
+  h.pairSlot.reserve(pairs.size());
+  for (const IndexPair pair : pairs) {
+    const long ui = unknown_[pair.i], uj = unknown_[pair.j];
+    if (ui < 0 || uj < 0) {
+      h.pairSlot.push_back({-1, -1, -1, -1});
+      continue;
     }
+    const long hi = std::max(ui, uj), lo = std::min(ui, uj);
+    h.pairSlot.push_back({slot(hi, lo), slot(hi, lo + 1), slot(hi + 1, lo), slot(hi + 1, lo + 1)});
+  }
+  return h;
+}
+
+void PileEnergy::hessian(const Eigen::VectorXd& u, std::span<const IndexPair> pairs,
+                         HessianPattern& h, double touchingGap, double touching) const {
+  if (h.pairSlot.size() != pairs.size()) {
+    throw std::logic_error("PileEnergy::hessian: the pattern was built for other pairs");
+  }
+  double* value = h.lower.valuePtr();
+  std::fill(value, value + h.lower.nonZeros(), 0.0);
+  const auto addSelf = [&](long unknown, double xx, double zx, double zz) {
+    if (unknown < 0) return;
+    const std::array<int, 3>& s = h.selfSlot[static_cast<std::size_t>(unknown / 2)];
+    value[s[0]] += xx;
+    value[s[1]] += zx;
+    value[s[2]] += zz;
   };
   forEachContact(
       u, pairs,
-      [&](IndexPair pair, Vec2 n, double dist, double f, double k, double) {
+      [&](std::size_t k, Vec2 n, double dist, double f, double stiffness, double) {
+        // The block b = k n n^T - (f/r)(I - n n^T): on both diagonals, -b between the grains.
         const double geometric = f / dist;
-        const double nn[2][2] = {{n.x * n.x, n.x * n.z}, {n.z * n.x, n.z * n.z}};
-        double b[2][2];
-        for (int a = 0; a < 2; ++a) {
-          for (int c = 0; c < 2; ++c) {
-            b[a][c] = k * nn[a][c] - geometric * ((a == c ? 1.0 : 0.0) - nn[a][c]);
-          }
-        }
-        const long ui = unknown_[pair.i], uj = unknown_[pair.j];
-        if (ui >= 0) block(ui, ui, b, 1.0);
-        if (uj >= 0) block(uj, uj, b, 1.0);
-        if (ui >= 0 && uj >= 0) {
-          block(ui, uj, b, -1.0);
-          block(uj, ui, b, -1.0);
-        }
+        const double xx = stiffness * n.x * n.x - geometric * (1.0 - n.x * n.x);
+        const double xz = (stiffness + geometric) * n.x * n.z;
+        const double zz = stiffness * n.z * n.z - geometric * (1.0 - n.z * n.z);
+        addSelf(unknown_[pairs[k].i], xx, xz, zz);
+        addSelf(unknown_[pairs[k].j], xx, xz, zz);
+        const std::array<int, 4>& s = h.pairSlot[k];
+        if (s[0] < 0) return;
+        value[s[0]] -= xx;
+        value[s[1]] -= xz;
+        value[s[2]] -= xz;
+        value[s[3]] -= zz;
       },
       touchingGap, touching);
-  Eigen::SparseMatrix<double> h(dofs(), dofs());
-  h.setFromTriplets(entries.begin(), entries.end());
-  return h;
 }
 
 }  // namespace granpile

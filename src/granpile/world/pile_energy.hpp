@@ -21,6 +21,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
+#include <array>
 #include <span>
 #include <vector>
 
@@ -29,6 +30,16 @@
 #include "granpile/core/particle_store.hpp"
 
 namespace granpile {
+
+/// The lower triangle of a Hessian whose pattern holds the whole diagonal and every candidate
+/// pair, touching or not, so that it changes only with the neighbour list; each 2x2 block's
+/// place in the value array is found once, and refilling the values is one pass over the pairs.
+struct HessianPattern {
+  Eigen::SparseMatrix<double> lower;  ///< the values (lower triangle, compressed)
+  std::vector<std::array<int, 4>>
+      pairSlot;  ///< pair k: its block's 4 values, or -1 (a fixed grain)
+  std::vector<std::array<int, 3>> selfSlot;  ///< mobile grain k: (0,0), (1,0), (1,1)
+};
 
 /// Pi, grad Pi and the Hessian of one disk system.
 class PileEnergy {
@@ -48,15 +59,17 @@ class PileEnergy {
   double energy(const Eigen::VectorXd& u, std::span<const IndexPair> pairs) const;
   /// grad Pi = minus the net forces on the mobile particles, N.
   Eigen::VectorXd gradient(const Eigen::VectorXd& u, std::span<const IndexPair> pairs) const;
-  /// The exact Hessian of Pi, N/m. Its pattern holds both triangles, the whole diagonal and
-  /// every candidate pair, touching or not: it changes only with the pairs. With `touching` > 0,
-  /// pairs whose gap is below `touchingGap` (touching lattice neighbours) add `touching` n n^T as
-  /// if closed: not the exact Hessian, but a first Newton step from an untouched lattice that sees
-  /// its contacts.
-  Eigen::SparseMatrix<double> hessian(const Eigen::VectorXd& u, std::span<const IndexPair> pairs,
-                                      double touchingGap = 0.0, double touching = 0.0) const;
+  /// The Hessian's storage for one list of candidate pairs (see HessianPattern).
+  HessianPattern hessianPattern(std::span<const IndexPair> pairs) const;
+  /// Writes the exact Hessian of Pi, N/m, into `h`, built by hessianPattern for these `pairs`.
+  /// With `touching` > 0, pairs whose gap is below `touchingGap` (touching lattice neighbours)
+  /// add `touching` n n^T as if closed: not the exact Hessian, but a first Newton step from an
+  /// untouched lattice that sees its contacts.
+  void hessian(const Eigen::VectorXd& u, std::span<const IndexPair> pairs, HessianPattern& h,
+               double touchingGap = 0.0, double touching = 0.0) const;
 
  private:
+  // fn(pair index, n, distance, elastic force, tangent stiffness, energy).
   template <class Fn>
   void forEachContact(const Eigen::VectorXd& u, std::span<const IndexPair> pairs, Fn&& fn,
                       double touchingGap = 0.0, double touching = 0.0) const;
