@@ -3,6 +3,7 @@ add_executable(granpile_tests
   unit/contact/area_law_test.cpp
   unit/shape/convex_polygon_test.cpp
   unit/shape/polygon_overlap_test.cpp
+  unit/core/parallel_test.cpp
   unit/neighbor/verlet_list_test.cpp
   unit/integrate/gear5_test.cpp
   unit/scenario/pile_builder_test.cpp

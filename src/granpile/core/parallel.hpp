@@ -1,7 +1,9 @@
 #pragma once
 /// parallelFor: the one place granpile opens an OpenMP loop.
 
+#include <algorithm>
 #include <cstddef>
+#include <limits>
 
 namespace granpile {
 
@@ -20,6 +22,20 @@ inline void parallelFor(std::ptrdiff_t n, Body&& body, std::ptrdiff_t work = -1)
   }
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i) body(i);
+}
+
+/// The largest of valueOf(i) for i in [0, n) (-infinity when n = 0), threaded like parallelFor.
+/// A maximum is exact, so the result does not depend on the thread count.
+template <class ValueOf>
+inline double parallelMax(std::ptrdiff_t n, ValueOf&& valueOf) {
+  double largest = -std::numeric_limits<double>::infinity();
+  if (n <= kMinParallelLoop) {
+    for (std::ptrdiff_t i = 0; i < n; ++i) largest = std::max(largest, valueOf(i));
+    return largest;
+  }
+#pragma omp parallel for schedule(static) reduction(max : largest)
+  for (std::ptrdiff_t i = 0; i < n; ++i) largest = std::max(largest, valueOf(i));
+  return largest;
 }
 
 }  // namespace granpile

@@ -67,19 +67,6 @@ void BasicGear5<T>::predict(std::span<T> position, std::span<T> velocity) {
   });
 }
 
-template <class T>
-void BasicGear5<T>::correct(std::span<const T> acceleration, std::span<T> position,
-                            std::span<T> velocity) {
-  const double invDt = 1.0 / dt_;
-  const double half = 0.5 * dt_ * dt_;
-  parallelFor(static_cast<std::ptrdiff_t>(r_[0].size()), [&](std::ptrdiff_t i) {
-    const T delta = half * acceleration[i] - r_[2][i];
-    for (int k = 0; k < 6; ++k) r_[k][i] += kCorrector[k] * delta;
-    position[i] = r_[0][i];
-    velocity[i] = invDt * r_[1][i];
-  });
-}
-
 template class BasicGear5<Vec2>;
 template class BasicGear5<double>;
 

@@ -15,6 +15,7 @@
 #include <span>
 #include <vector>
 
+#include "granpile/core/parallel.hpp"
 #include "granpile/core/vec2.hpp"
 
 namespace granpile {
@@ -38,7 +39,14 @@ class BasicGear5 {
   /// Advances the derivatives by one step; writes the predicted position and velocity.
   void predict(std::span<T> position, std::span<T> velocity);
   /// Corrects with the accelerations at the predicted state; writes position and velocity.
-  void correct(std::span<const T> acceleration, std::span<T> position, std::span<T> velocity);
+  void correct(std::span<const T> acceleration, std::span<T> position, std::span<T> velocity) {
+    correctWith([&](std::size_t i) { return acceleration[i]; }, position, velocity);
+  }
+  /// The same with accelerationOf(i), called once per particle with the predicted state still
+  /// in `position` and `velocity`: the acceleration is computed in the corrector's own loop,
+  /// and never stored.
+  template <class AccelerationOf>
+  void correctWith(AccelerationOf&& accelerationOf, std::span<T> position, std::span<T> velocity);
 
   /// The time step, s.
   double dt() const { return dt_; }
@@ -55,6 +63,21 @@ class BasicGear5 {
   double dt_;
   std::array<std::vector<T>, 6> r_;
 };
+
+template <class T>
+template <class AccelerationOf>
+void BasicGear5<T>::correctWith(AccelerationOf&& accelerationOf, std::span<T> position,
+                                std::span<T> velocity) {
+  const double invDt = 1.0 / dt_;
+  const double half = 0.5 * dt_ * dt_;
+  parallelFor(static_cast<std::ptrdiff_t>(r_[0].size()), [&](std::ptrdiff_t k) {
+    const auto i = static_cast<std::size_t>(k);
+    const T delta = half * accelerationOf(i) - r_[2][i];
+    for (int m = 0; m < 6; ++m) r_[m][i] += kCorrector[m] * delta;
+    position[i] = r_[0][i];
+    velocity[i] = invDt * r_[1][i];
+  });
+}
 
 /// Positions and velocities.
 using Gear5 = BasicGear5<Vec2>;

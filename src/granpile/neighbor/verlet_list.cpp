@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "granpile/core/errors.hpp"
+#include "granpile/core/parallel.hpp"
 
 namespace granpile {
 
@@ -97,11 +98,12 @@ void VerletList::buildPairs(const ParticleStore& particles) {
 
 bool VerletList::needsRebuild(const ParticleStore& particles) const {
   if (builtAt_.size() != particles.size()) return true;
-  const double limit = 0.25 * skin_ * skin_;  // (skin/2)^2
-  for (std::size_t i = 0; i < particles.size(); ++i) {
-    if (lengthSquared(particles.position[i] - builtAt_[i]) > limit) return true;
-  }
-  return false;
+  // Without an early exit: a branch-free maximum vectorises and threads, and the list is valid
+  // on nearly every step, when the whole loop runs anyway.
+  const double moved = parallelMax(
+      static_cast<std::ptrdiff_t>(particles.size()),
+      [&](std::ptrdiff_t i) { return lengthSquared(particles.position[i] - builtAt_[i]); });
+  return moved > 0.25 * skin_ * skin_;  // (skin/2)^2
 }
 
 bool VerletList::update(const ParticleStore& particles) {

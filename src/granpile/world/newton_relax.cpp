@@ -36,6 +36,7 @@ using SparseMatrix = Eigen::SparseMatrix<double>;
 using Factorisation = Eigen::SimplicialLDLT<SparseMatrix, Eigen::Lower>;
 
 constexpr int kMaxCgIterations = 6;           // beyond this, factorise H anew
+constexpr double kCgResidual = 1e-2;          // conjugate gradients are tried below this
 constexpr double kShiftGrow = 4.0;            // mu while H + mu M is not positive definite
 constexpr int kEnergyMemory = 5;              // the non-monotone rule's reference energies
 constexpr double kSufficientDecrease = 1e-4;  // Armijo's constant
@@ -92,11 +93,13 @@ class DirectionSolver {
   Eigen::VectorXd solve(const Eigen::VectorXd& b) const { return f_.solve(b); }
 
   // A descent direction d with H d = -g to a relative residual `tolerance`: by conjugate
-  // gradients on the last factorisation where they converge, else by a new factorisation of
-  // H + mu M with the smallest positive definite shift mu from 0, `shiftScale`, 4 shiftScale, ...
+  // gradients on the last factorisation if `tryCg` and they converge, else by a new
+  // factorisation of H + mu M with the smallest positive definite shift mu from 0, `shiftScale`,
+  // 4 shiftScale, ...
   Eigen::VectorXd direction(const SparseMatrix& h, long patternId, const Eigen::VectorXd& g,
-                            double tolerance, const Eigen::VectorXd& mass, double shiftScale) {
-    if (valid_) {
+                            double tolerance, bool tryCg, const Eigen::VectorXd& mass,
+                            double shiftScale) {
+    if (valid_ && tryCg) {
       Eigen::ConjugateGradient<SparseMatrix, Eigen::Lower, EarlierFactorisation> cg;
       cg.preconditioner().use(f_);
       cg.setMaxIterations(kMaxCgIterations);
@@ -231,9 +234,12 @@ RelaxResult Simulation::relaxByNewton(const CheckCallback& onCheck) {
     if (step_ >= settings_.maxSteps) return finish(RelaxEnding::StepLimit);
     ++step_;
     // Inexact Newton: the linear solve's tolerance tightens with the residual, so that the
-    // convergence stays quadratic.
-    const Eigen::VectorXd d = solver.direction(
-        h.lower, hPattern, g, std::min(1e-2, 1e-2 * residual), mass, 1e-6 * baseShift);
+    // convergence stays quadratic. While contacts still open and close by the hundred, the last
+    // factorisation is too far from H for conjugate gradients (at L = 400 they failed in every
+    // iteration above a residual of 1e-2): those iterations factorise at once.
+    const Eigen::VectorXd d =
+        solver.direction(h.lower, hPattern, g, std::min(1e-2, 1e-2 * residual),
+                         residual < kCgResidual, mass, 1e-6 * baseShift);
     const double slope = g.dot(d);
     const double reference = *std::max_element(recent.begin(), recent.end());
     double t = std::min(1.0, settings_.skin / d.cwiseAbs().maxCoeff());

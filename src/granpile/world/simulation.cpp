@@ -89,17 +89,19 @@ void Simulation::gearStep() {
   neighbors_.update(p);
   computeForces(gravityAt(time() + settings_.dt));
   const double gamma = settings_.globalDamping;
-  parallelFor(static_cast<std::ptrdiff_t>(p.size()), [&](std::ptrdiff_t i) {
-    acceleration_[i] =
-        p.invMass[i] == 0.0 ? Vec2{} : p.invMass[i] * p.force[i] - gamma * p.velocity[i];
-  });
-  gear_.correct(acceleration_, p.position, p.velocity);
+  gear_.correctWith(
+      [&](std::size_t i) {
+        return p.invMass[i] == 0.0 ? Vec2{} : p.invMass[i] * p.force[i] - gamma * p.velocity[i];
+      },
+      p.position, p.velocity);
   if (!rotates_) return;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    angularAcceleration_[i] =
-        p.invInertia[i] == 0.0 ? 0.0 : p.invInertia[i] * p.torque[i] - gamma * p.angularVelocity[i];
-  }
-  spin_.correct(angularAcceleration_, p.angle, p.angularVelocity);
+  spin_.correctWith(
+      [&](std::size_t i) {
+        return p.invInertia[i] == 0.0
+                   ? 0.0
+                   : p.invInertia[i] * p.torque[i] - gamma * p.angularVelocity[i];
+      },
+      p.angle, p.angularVelocity);
 }
 
 // One FIRE 2.0 step with the semi-implicit Euler integrator. The state lives in the Gear

@@ -1,0 +1,37 @@
+// parallelMax: the exact maximum, whatever the thread count and the loop length.
+
+#include "granpile/core/parallel.hpp"
+
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+namespace granpile {
+namespace {
+
+TEST(ParallelMax, IsTheLargestValueOnOneAndTwoThreads) {
+  for (const std::ptrdiff_t n :
+       {std::ptrdiff_t{1}, std::ptrdiff_t{100}, 4 * kMinParallelLoop + 7}) {
+    std::vector<double> values(static_cast<std::size_t>(n));
+    for (std::ptrdiff_t i = 0; i < n; ++i) values[i] = std::sin(0.37 * static_cast<double>(i));
+    values[static_cast<std::size_t>(n / 2)] = 3.0;  // one clear winner in the middle
+    const int saved = omp_get_max_threads();
+    for (const int threads : {1, 2}) {
+      omp_set_num_threads(threads);
+      EXPECT_EQ(parallelMax(n, [&](std::ptrdiff_t i) { return values[i]; }), 3.0) << n;
+    }
+    omp_set_num_threads(saved);
+  }
+}
+
+TEST(ParallelMax, OfNothingIsMinusInfinity) {
+  EXPECT_EQ(parallelMax(0, [](std::ptrdiff_t) { return 1.0; }),
+            -std::numeric_limits<double>::infinity());
+}
+
+}  // namespace
+}  // namespace granpile
