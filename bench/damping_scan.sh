@@ -1,7 +1,8 @@
 #!/bin/bash
 # Steps to the static state (every net force below 1e-6 of a weight) against the global damping
 # gamma, as multiples of the derived default, for the paper's piles: is the automatic damping
-# the best? Usage: bench/damping_scan.sh [L ...]   (default: 100 400); prints one line per run:
+# the best? Usage: [FACTORS="0.75 1.0 1.5"] bench/damping_scan.sh [L ...]   (default: 100 400,
+# factors 0.25 to 3); prints one line per run:
 #   law L factor gamma steps converged wall_seconds
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -13,10 +14,11 @@ sizes=("$@")
 if [ ${#sizes[@]} -eq 0 ]; then sizes=(100 400); fi
 for L in "${sizes[@]}"; do
   for law in linear hertz; do
+    # gamma_0 alone: a run that stops at once
     "$granpile" run "$root/scenarios/paper/$law.toml" --threads 1 --out "$work/default" \
-      --set pile.L="$L" --set relax.residual=1e-6 >/dev/null 2>&1
+      --set pile.L="$L" --set relax.max_steps=1 >/dev/null 2>&1 || true
     g0=$(value "$work/default/summary.json" "s['derived']['global_damping']")
-    for f in 0.25 0.5 0.75 1.0 1.5 2.0 3.0; do
+    for f in ${FACTORS:-0.25 0.5 0.75 1.0 1.5 2.0 3.0}; do
       g=$(/usr/bin/python3 -c "print($g0 * $f)")
       "$granpile" run "$root/scenarios/paper/$law.toml" --threads 1 --out "$work/$f" \
         --set pile.L="$L" --set relax.residual=1e-6 --set relax.global_damping="$g" >/dev/null 2>&1 || true

@@ -94,7 +94,7 @@ class DirectionSolver {
 
   // A descent direction d with H d = -g to a relative residual `tolerance`: by conjugate
   // gradients on the last factorisation if `tryCg` and they converge, else by a new
-  // factorisation of H + mu M with the smallest positive definite shift mu from 0, `shiftScale`,
+  // factorisation of H + mu M with the smallest positive definite shift mu in 0, `shiftScale`,
   // 4 shiftScale, ...
   Eigen::VectorXd direction(const SparseMatrix& h, long patternId, const Eigen::VectorXd& g,
                             double tolerance, bool tryCg, const Eigen::VectorXd& mass,
@@ -109,9 +109,13 @@ class DirectionSolver {
       cgIterations_ += cg.iterations();
       if (cg.info() == Eigen::Success && d.dot(g) < 0.0) return d;
     }
-    for (double mu = 0.0; !factorise(mu == 0.0 ? h : shifted(h, mass, mu), patternId);) {
+    // From a quarter of the last shift needed: where H stays indefinite over several iterations,
+    // one or two factorisations each instead of a search from zero.
+    double mu = lastShift_ / kShiftGrow < shiftScale ? 0.0 : lastShift_ / kShiftGrow;
+    while (!factorise(mu == 0.0 ? h : shifted(h, mass, mu), patternId)) {
       mu = mu == 0.0 ? shiftScale : mu * kShiftGrow;
     }
+    lastShift_ = mu;
     return -solve(g);
   }
   long factorisations() const { return factorisations_; }
@@ -123,6 +127,7 @@ class DirectionSolver {
   bool valid_ = false;
   long factorisations_ = 0;
   long cgIterations_ = 0;
+  double lastShift_ = 0.0;  // the shift of the last direction by factorisation
 };
 
 }  // namespace
