@@ -9,7 +9,7 @@
 # output files included)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
-granpile=$root/build/release/app/granpile
+granpile=${GRANPILE:-$root/build/release/app/granpile}  # GRANPILE: another build
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 sizes=("$@")

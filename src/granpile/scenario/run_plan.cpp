@@ -17,6 +17,7 @@ constexpr double kDefaultDampingRatio = 0.2;
 constexpr double kStepsPerContact = 50.0;       // dt = t_c / 50
 constexpr double kGlobalDampingPerOmega = 1.5;  // measured best on the L = 100 piles
 constexpr double kRampPeriods = 0.5;            // ramp over half a period pi/omega_1
+constexpr long kMinKeRisingChecks = 50;         // the KE-rising abort's least window
 constexpr double kLatticeModeFactor = 6.0;      // omega_max^2 <= 6 k_lin/m on the lattice
 
 class Checker {
@@ -244,7 +245,12 @@ RunPlan resolveRun(const ScenarioSpec& spec) {
   r.checkEvery = spec.relax.checkEvery;
   r.skin = spec.relax.skin * d0;
   r.abortOverlap = spec.relax.abortOverlap;
-  r.abortKeRisingChecks = spec.relax.abortKeRisingChecks;
+  // A damped pile's kinetic energy may rise for up to a period of its slowest mode (at L = 1000,
+  // 245 checks of 100 steps) without anything going wrong: only a longer rise means trouble.
+  const double slowestPeriodChecks =
+      2.0 * std::numbers::pi / d.slowestFrequency / (static_cast<double>(r.checkEvery) * r.dt);
+  r.abortKeRisingChecks = spec.relax.abortKeRisingChecks.value_or(
+      std::max(kMinKeRisingChecks, static_cast<long>(std::ceil(slowestPeriodChecks))));
 
   plan.world.law = makeContactLaw(e, d.stiffness, d.damping, "contact.e");
   plan.world.gravity = spec.gravity.g;

@@ -91,7 +91,7 @@ nlohmann::json scenarioJson(const ScenarioSpec& s) {
         {"check_every", s.relax.checkEvery},
         {"skin", s.relax.skin},
         {"abort_overlap", s.relax.abortOverlap},
-        {"abort_ke_rising_checks", s.relax.abortKeRisingChecks}}},
+        {"abort_ke_rising_checks", orNull(s.relax.abortKeRisingChecks)}}},
   };
 }
 
@@ -148,6 +148,7 @@ nlohmann::json summaryJson(const RunOutcome& o) {
         {"dt", plan.settings.dt},
         {"global_damping", plan.settings.globalDamping},
         {"ramp_time", plan.settings.rampTime},
+        {"abort_ke_rising_checks", plan.settings.abortKeRisingChecks},
         {"skin", plan.settings.skin}}},
       {"scenario", scenarioJson(plan.spec)},
   };

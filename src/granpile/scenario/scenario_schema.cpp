@@ -151,7 +151,7 @@ std::vector<ScenarioKey> makeKeys() {
        "true",
        "refuse a time step beyond the stability limit; false lets it run (and abort)",
        [](S& s, const V& v) { s.relax.checkDt = std::get<bool>(v); }},
-      {"relax.global_damping", KeyType::Number, "1/s", nonNegative(), "2 omega_1",
+      {"relax.global_damping", KeyType::Number, "1/s", nonNegative(), "1.5 omega_1",
        "global viscous damping gamma: a = F/m - gamma v",
        [](S& s, const V& v) { s.relax.globalDamping = num(v); }},
       {"relax.ke_over_pe", KeyType::Number, "-", positive(), "1e-8",
@@ -171,7 +171,8 @@ std::vector<ScenarioKey> makeKeys() {
       {"relax.abort_overlap", KeyType::Number, "diameter", between(0, 1, true), "0.1",
        "abort (exit 4) when an overlap exceeds this fraction of the smaller diameter",
        [](S& s, const V& v) { s.relax.abortOverlap = num(v); }},
-      {"relax.abort_ke_rising_checks", KeyType::Integer, "-", between(2, 1e9, false), "50",
+      {"relax.abort_ke_rising_checks", KeyType::Integer, "-", between(2, 1e9, false),
+       "max(50, checks in 2 pi/omega_1)",
        "abort when E_kin rises at this many consecutive checks after the ramp",
        [](S& s, const V& v) { s.relax.abortKeRisingChecks = integer(v); }},
   };

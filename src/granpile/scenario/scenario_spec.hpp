@@ -54,7 +54,9 @@ struct RelaxSection {
   long checkEvery = 100;                ///< steps between checks
   double skin = 0.05;                   ///< Verlet skin in units of d0
   double abortOverlap = 0.1;            ///< abort when an overlap exceeds this fraction of d
-  long abortKeRisingChecks = 50;        ///< abort when E_kin rises this many checks in a row
+  /// Abort when E_kin rises this many checks in a row; default: one period of the pile's slowest
+  /// mode, and at least 50.
+  std::optional<long> abortKeRisingChecks;
 };
 
 /// A whole scenario.
