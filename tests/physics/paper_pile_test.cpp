@@ -1,9 +1,11 @@
 // The paper's L = 100 piles (e = 0 and e = 1/2) relaxed with the shipped scenarios: force
 // balance, the row-1 stress integral, S_xx/S_zz = 1/3 in the centre, and the contact network.
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -118,6 +120,23 @@ TEST(DerivedDamping, BeatsADampingTenTimesTooHighOrTooLow) {
     fixed.push_back("relax.global_damping=" + std::to_string(factor * gamma));
     EXPECT_LT(derived, stepsToStatic(fixed)) << "gamma x " << factor;
   }
+}
+
+TEST(DerivedKeRisingWindow, CoversAPeriodOfTheSlowestModeAndAtLeastFiftyChecks) {
+  for (const int size : {40, 1000}) {
+    const RunPlan plan =
+        planRun(parseScenarioText(fmt::format("[pile]\nL = {}\n", size), "pile.toml"));
+    const RelaxSettings& r = plan.settings;
+    const double periodChecks = 2.0 * std::numbers::pi / plan.derived.slowestFrequency /
+                                (static_cast<double>(r.checkEvery) * r.dt);
+    EXPECT_GE(r.abortKeRisingChecks, 50) << size;
+    EXPECT_GE(static_cast<double>(r.abortKeRisingChecks), periodChecks) << size;
+    EXPECT_LE(static_cast<double>(r.abortKeRisingChecks), std::max(50.0, periodChecks + 1.0))
+        << size;
+  }
+  const RunPlan given = planRun(
+      parseScenarioText("[pile]\nL = 1000\n[relax]\nabort_ke_rising_checks = 7\n", "pile.toml"));
+  EXPECT_EQ(given.settings.abortKeRisingChecks, 7);
 }
 
 }  // namespace
