@@ -8,11 +8,12 @@
 // and Lucidi, SIAM J. Numer. Anal. 23, 707 (1986)), and otherwise halved until Pi drops. A trust
 // region of one Verlet skin keeps any grain from jumping through a neighbour.
 //
-// The linear solves reuse work: H changes by the few contacts that opened or closed, so the last
-// sparse LDL^T factorisation preconditions conjugate gradients on the new H, to a tolerance that
-// tightens with the residual (an inexact Newton method). Only when that fails to converge within
-// a few iterations is H factorised anew, with the smallest shift mu M (M the masses) that makes
-// it positive definite where a grain has lost its contacts.
+// The linear solves reuse work near the solution, where H changes by the few contacts that opened
+// or closed: the last sparse LDL^T factorisation preconditions conjugate gradients on the new H,
+// to a tolerance that tightens with the residual (an inexact Newton method). Earlier, or when
+// they fail to converge within a few iterations, H is factorised anew, with the smallest shift
+// mu M (M the masses) that makes it positive definite where a grain has lost its contacts or
+// compressed contacts have made it indefinite.
 //
 // At the end the factorisation of H itself must have all pivots D > 0 (Sylvester's inertia: a
 // positive definite H, a true minimum). Otherwise the state is a saddle: inverse iteration on
