@@ -233,9 +233,13 @@ std::string Simulation::abortReason(const StateCheck& c) {
     return fmt::format("step {}: particle {} left the domain, at (x, z) = ({:.4g}, {:.4g}) m; {}",
                        c.step, c.escapedParticle, x.x, x.z, kCause);
   }
-  // FIRE's kinetic energy is fictitious and rises by design while it accelerates downhill.
+  // FIRE's kinetic energy is fictitious and rises by design while it accelerates downhill. A
+  // pile already calm by the stop criterion may creep, its kinetic energy rising for tens of
+  // thousands of steps at E_kin/E_pot ~ 1e-17 (L = 1000): only a rise above that criterion counts.
   if (settings_.method == RelaxMethod::Md && c.rampDone && c.step > settings_.checkEvery) {
-    keRisingChecks_ = c.kineticEnergy > previousKineticEnergy_ ? keRisingChecks_ + 1 : 0;
+    const bool rising =
+        c.kineticEnergy > previousKineticEnergy_ && c.keOverPe >= settings_.keOverPe;
+    keRisingChecks_ = rising ? keRisingChecks_ + 1 : 0;
     if (keRisingChecks_ >= settings_.abortKeRisingChecks) {
       return fmt::format(
           "step {}: the kinetic energy rose at {} consecutive checks after the "
