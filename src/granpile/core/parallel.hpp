@@ -1,5 +1,5 @@
 #pragma once
-/// parallelFor: the one place granpile opens an OpenMP loop.
+/// parallelFor and parallelMax: the one place granpile opens OpenMP loops.
 
 #include <algorithm>
 #include <cstddef>

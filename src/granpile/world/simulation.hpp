@@ -126,8 +126,8 @@ class Simulation {
   AngularGear5 spin_;
   bool rotates_ = false;  // polygons: angles are integrated too
   VerletList neighbors_;
-  std::vector<Vec2> acceleration_;
-  std::vector<double> angularAcceleration_;
+  std::vector<Vec2> acceleration_;           // FIRE's accelerations (Gear MD keeps none)
+  std::vector<double> angularAcceleration_;  // FIRE's angular accelerations (polygons)
   Vec2 domainLow_, domainHigh_;
   long step_ = 0;
   long keRisingChecks_ = 0;
