@@ -9,6 +9,7 @@ add_executable(granpile_tests
   unit/scenario/pile_builder_test.cpp
   unit/scenario/scenario_errors_test.cpp
   unit/scenario/fuzz_corpus_test.cpp
+  unit/scenario/coarse_start_test.cpp
   unit/analysis/stress_test.cpp
   physics/collision_test.cpp
   physics/resting_disk_test.cpp

@@ -60,17 +60,33 @@ std::set<std::pair<std::uint32_t, std::uint32_t>> contactSet(const RunOutcome& o
   return s;
 }
 
+// L = 40 starts from the lattice; L = 100 from the static pile L = 50 (itself from L = 25) and,
+// with relax.coarse_start = false, from the lattice: every start must land on MD's state.
 TEST_P(NewtonLaw, ReachesMdsStaticStateQuadraticallyAndAtAMinimum) {
-  for (const char* size : {"pile.L=40", "pile.L=100"}) {
+  struct Start {
+    const char* size;
+    const char* coarse;
+    std::vector<int> coarsePiles;
+  };
+  for (const Start& start : {Start{"pile.L=40", "relax.coarse_start=true", {}},
+                             Start{"pile.L=100", "relax.coarse_start=true", {25, 50}},
+                             Start{"pile.L=100", "relax.coarse_start=false", {}}}) {
+    const std::string label = std::string(start.size) + " " + start.coarse;
     const RunOutcome md =
-        relaxPaperPile(GetParam(), {size, "relax.residual=1e-8", "relax.ke_over_pe=1e-20"});
-    const RunOutcome nt =
-        relaxPaperPile(GetParam(), {size, "relax.residual=1e-10", "relax.method=\"newton\""});
-    ASSERT_TRUE(md.relax.converged()) << size;
-    ASSERT_TRUE(nt.relax.converged()) << size << " " << nt.relax.reason;
-    EXPECT_TRUE(nt.relax.minimumVerified) << size;
-    EXPECT_LT(nt.relax.last.maxResidual, 1e-10) << size;
-    EXPECT_EQ(contactSet(md), contactSet(nt)) << size;
+        relaxPaperPile(GetParam(), {start.size, "relax.residual=1e-8", "relax.ke_over_pe=1e-20"});
+    const RunOutcome nt = relaxPaperPile(
+        GetParam(), {start.size, start.coarse, "relax.residual=1e-10", "relax.method=\"newton\""});
+    ASSERT_TRUE(md.relax.converged()) << label;
+    ASSERT_TRUE(nt.relax.converged()) << label << " " << nt.relax.reason;
+    std::vector<int> coarsePiles;
+    for (const CoarsePileSolve& c : nt.coarsePiles) {
+      EXPECT_TRUE(c.converged) << label << " L = " << c.bottomCount;
+      coarsePiles.push_back(c.bottomCount);
+    }
+    EXPECT_EQ(coarsePiles, start.coarsePiles) << label;
+    EXPECT_TRUE(nt.relax.minimumVerified) << label;
+    EXPECT_LT(nt.relax.last.maxResidual, 1e-10) << label;
+    EXPECT_EQ(contactSet(md), contactSet(nt)) << label;
     double peak = 0.0;
     for (const Stress2& s : md.analysis.stress) peak = std::max(peak, s.zz);
     for (std::size_t i = 0; i < md.particles.size(); ++i) {
@@ -79,16 +95,21 @@ TEST_P(NewtonLaw, ReachesMdsStaticStateQuadraticallyAndAtAMinimum) {
       EXPECT_NEAR(md.analysis.stress[i].xx, nt.analysis.stress[i].xx, 1e-4 * peak) << i;
       EXPECT_NEAR(md.analysis.stress[i].xz, nt.analysis.stress[i].xz, 1e-4 * peak) << i;
     }
-    // Quadratic convergence: the order estimated from the last three residuals above round-off,
-    // p = log(r3/r2)/log(r2/r1), is 2 for r_(k+1) = C r_k^2 (measured 1.97 to 3.9).
+    // The order estimated from the last three residuals above round-off,
+    // p = log(r3/r2)/log(r2/r1), is 2 for r_(k+1) = C r_k^2: Newton's order where the Hessian is
+    // Lipschitz (linear law, measured 1.97 to 3.9). Hertz's stiffness 1.5 k delta^(1/2) is only
+    // Hoelder continuous with exponent 1/2 at a contact that barely touches (at L = 100 the
+    // smallest overlap is 1e-4 of the median), and the order is then 1 + 1/2 (measured 1.62
+    // from the coarse start, 1.97 from the lattice).
+    const double least = GetParam() == "hertz" ? 1.45 : 1.8;
     const std::vector<double>& r = nt.relax.newtonResiduals;
     std::size_t last = r.size() - 1;
     while (last > 2 && r[last] < 1e-12) --last;
     const double order = std::log(r[last] / r[last - 1]) / std::log(r[last - 1] / r[last - 2]);
     std::printf("%s %s: %ld Newton iterations, order %.2f from %.2e %.2e %.2e\n",
-                GetParam().c_str(), size, nt.relax.last.step, order, r[last - 2], r[last - 1],
-                r[last]);
-    EXPECT_GT(order, 1.8) << size;
+                GetParam().c_str(), label.c_str(), nt.relax.last.step, order, r[last - 2],
+                r[last - 1], r[last]);
+    EXPECT_GT(order, least) << label;
   }
 }
 

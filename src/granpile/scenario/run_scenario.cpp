@@ -8,15 +8,18 @@
 #include "granpile/io/atomic_file.hpp"
 #include "granpile/io/csv_tables.hpp"
 #include "granpile/io/vtk_files.hpp"
+#include "granpile/scenario/coarse_start.hpp"
 
 namespace granpile {
 
 RunOutcome runPlan(const RunPlan& plan, const RunHook& hook, const SimulationState* resume) {
   RunOutcome out;
   out.plan = plan;
-  Simulation sim(plan.world, plan.settings);
-  if (resume != nullptr) sim.restore(*resume);
   const auto start = std::chrono::steady_clock::now();
+  RunPlan started = plan;
+  if (resume == nullptr) out.coarsePiles = startFromSmallerPile(started);
+  Simulation sim(started.world, started.settings);
+  if (resume != nullptr) sim.restore(*resume);
   out.relax = sim.relax([&](const StateCheck& c) { return !hook || hook(c, sim); });
   out.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   out.particles = sim.world().particles;
@@ -32,6 +35,19 @@ namespace {
 template <class T>
 nlohmann::json orNull(const std::optional<T>& v) {
   return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+}
+
+// The smaller piles solved for Newton's start, smallest first.
+nlohmann::json coarsePilesJson(const std::vector<CoarsePileSolve>& solves) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const CoarsePileSolve& s : solves) {
+    list.push_back({{"L", s.bottomCount},
+                    {"iterations", s.iterations},
+                    {"factorisations", s.factorisations},
+                    {"converged", s.converged},
+                    {"seconds", s.seconds}});
+  }
+  return list;
 }
 
 // The polygon shapes in their body frames (particles.csv's `shape` column indexes them).
@@ -84,6 +100,7 @@ nlohmann::json scenarioJson(const ScenarioSpec& s) {
        {{"method", s.relax.method},
         {"dt", orNull(s.relax.dt)},
         {"check_dt", s.relax.checkDt},
+        {"coarse_start", s.relax.coarseStart},
         {"global_damping", orNull(s.relax.globalDamping)},
         {"ke_over_pe", s.relax.keOverPe},
         {"residual", s.relax.residual},
@@ -115,6 +132,7 @@ nlohmann::json summaryJson(const RunOutcome& o) {
                             {"residual_from_positions", o.relax.residualFromPositions},
                             {"factorisations", o.relax.factorisations},
                             {"cg_iterations", o.relax.cgIterations},
+                            {"coarse_piles", coarsePilesJson(o.coarsePiles)},
                             {"residuals", o.relax.newtonResiduals}}
            : nlohmann::json(nullptr)},
       {"n_particles", o.particles.size()},

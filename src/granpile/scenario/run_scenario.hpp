@@ -8,6 +8,7 @@
 
 #include "granpile/analysis/pile_analysis.hpp"
 #include "granpile/contact/contact.hpp"
+#include "granpile/scenario/coarse_start.hpp"
 #include "granpile/scenario/run_plan.hpp"
 #include "granpile/world/simulation.hpp"
 
@@ -18,14 +19,15 @@ using RunHook = std::function<bool(const StateCheck&, const Simulation&)>;
 
 /// The result of one run, ready for output.
 struct RunOutcome {
-  RunPlan plan;                   ///< what was run
-  ParticleStore particles;        ///< final state
-  RelaxResult relax;              ///< how the relaxation ended
-  std::vector<Contact> contacts;  ///< closed contacts of the final state
-  PileAnalysis analysis;          ///< stresses, profiles, network
-  double wallSeconds = 0.0;       ///< wall-clock time of the relaxation, s
-  long neighborBuilds = 0;        ///< Verlet-list rebuilds
-  SimulationState finalState;     ///< for a final checkpoint
+  RunPlan plan;                              ///< what was run
+  ParticleStore particles;                   ///< final state
+  RelaxResult relax;                         ///< how the relaxation ended
+  std::vector<Contact> contacts;             ///< closed contacts of the final state
+  PileAnalysis analysis;                     ///< stresses, profiles, network
+  double wallSeconds = 0.0;                  ///< wall-clock time of the relaxation, s
+  long neighborBuilds = 0;                   ///< Verlet-list rebuilds
+  SimulationState finalState;                ///< for a final checkpoint
+  std::vector<CoarsePileSolve> coarsePiles;  ///< Newton: the smaller piles solved for the start
 };
 
 /// Relaxes the plan's pile (calling `hook` at each check) and analyses the final state. With

@@ -146,7 +146,9 @@ RelaxResult Simulation::relaxByNewton(const CheckCallback& onCheck) {
   // overshoots contact after contact. The linear law with that stiffness first finds nearly the
   // right contact set and displacements; the true law then starts from there.
   const PileEnergy linear(p, LinearLaw({touching, 0.0}), world_.gravity);
-  const PileEnergy* energy = std::holds_alternative<LinearLaw>(world_.law) ? &exact : &linear;
+  const PileEnergy* energy =
+      settings_.newtonFromLattice && !std::holds_alternative<LinearLaw>(world_.law) ? &linear
+                                                                                    : &exact;
   const auto residualOf = [&](const Eigen::VectorXd& g) {
     double worst = 0.0;
     for (Eigen::Index k = 0; k < g.size(); k += 2) {
@@ -200,7 +202,8 @@ RelaxResult Simulation::relaxByNewton(const CheckCallback& onCheck) {
     // The first step sees the touching lattice contacts as closed, with the stiffness dt was
     // derived for, k = (m/2)(pi/(50 dt))^2: from the untouched lattice it is then the elastic
     // lattice's response to gravity instead of a blind step.
-    assemble(x, result.newtonResiduals.size() == 1 ? kTouchingGap * settings_.skin : 0.0);
+    const bool fromLattice = settings_.newtonFromLattice && result.newtonResiduals.size() == 1;
+    assemble(x, fromLattice ? kTouchingGap * settings_.skin : 0.0);
     if (residual < settings_.residual) {
       if (solver.factorise(h.lower, hPattern)) {
         result.minimumVerified = true;

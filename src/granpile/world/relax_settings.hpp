@@ -22,6 +22,9 @@ struct RelaxSettings {
   double skin = 0.0;                     ///< m, Verlet-list skin
   double abortOverlap = 0.1;             ///< abort: an overlap above this fraction of the diameter
   long abortKeRisingChecks = 50;         ///< abort: E_kin rising at this many checks in a row
+  /// Newton: the start is the untouched lattice, not an estimate of the static state, so the
+  /// first step closes the touching contacts and a nonlinear law starts from the linear one.
+  bool newtonFromLattice = true;
 };
 
 }  // namespace granpile

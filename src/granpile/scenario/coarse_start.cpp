@@ -1,0 +1,121 @@
+#include "granpile/scenario/coarse_start.hpp"
+
+#include <Eigen/Dense>
+#include <chrono>
+#include <cmath>
+#include <unordered_map>
+
+#include "granpile/world/simulation.hpp"
+
+namespace granpile {
+namespace {
+
+// A coarse pile's static residual is far below the interpolation's error: no tighter than this.
+constexpr double kCoarseResidual = 1e-6;
+// The fit's neighbourhood, in d0: the nearest lattice neighbours and the next ones.
+constexpr double kFitRadius = 1.5;
+
+// The particles of a pile by square cells of side d0, for the neighbourhood of a point.
+class CellGrid {
+ public:
+  CellGrid(const std::vector<Vec2>& points, double cell) : points_(points), cell_(cell) {
+    for (std::size_t i = 0; i < points.size(); ++i) cells_[key(cellOf(points[i]))].push_back(i);
+  }
+  // fn(index) for every point within `radius` (at most 2 cells) of q.
+  template <class Fn>
+  void near(Vec2 q, double radius, Fn&& fn) const {
+    const auto [cx, cz] = cellOf(q);
+    for (long a = -2; a <= 2; ++a) {
+      for (long b = -2; b <= 2; ++b) {
+        const auto it = cells_.find(key({cx + a, cz + b}));
+        if (it == cells_.end()) continue;
+        for (const std::size_t i : it->second) {
+          if (length(points_[i] - q) <= radius) fn(i);
+        }
+      }
+    }
+  }
+
+ private:
+  std::pair<long, long> cellOf(Vec2 q) const {
+    return {static_cast<long>(std::floor(q.x / cell_)), static_cast<long>(std::floor(q.z / cell_))};
+  }
+  static long long key(std::pair<long, long> c) { return c.first * 4000037LL + c.second; }
+  const std::vector<Vec2>& points_;
+  double cell_;
+  std::unordered_map<long long, std::vector<std::size_t>> cells_;
+};
+
+// u at q from the displacements of the points around it: the weighted least-squares plane
+// (exact for a uniform strain), or the nearest point's where fewer than three are near.
+Vec2 interpolate(const CellGrid& grid, const std::vector<Vec2>& at, const std::vector<Vec2>& u,
+                 Vec2 q, double d0) {
+  Eigen::Matrix3d normal = Eigen::Matrix3d::Zero();
+  Eigen::Matrix<double, 3, 2> rhs = Eigen::Matrix<double, 3, 2>::Zero();
+  int count = 0;
+  double nearest = INFINITY;
+  Vec2 nearestU{};
+  grid.near(q, kFitRadius * d0, [&](std::size_t i) {
+    const Vec2 r = (1.0 / d0) * (at[i] - q);
+    const double w = 1.0 / (1e-3 + dot(r, r));  // nearly interpolating at a lattice site
+    const Eigen::Vector3d phi(1.0, r.x, r.z);
+    normal += w * phi * phi.transpose();
+    rhs.col(0) += w * u[i].x * phi;
+    rhs.col(1) += w * u[i].z * phi;
+    ++count;
+    if (dot(r, r) < nearest) {
+      nearest = dot(r, r);
+      nearestU = u[i];
+    }
+  });
+  if (count < 3) return nearestU;
+  const Eigen::LDLT<Eigen::Matrix3d> fit(normal);
+  if (fit.rcond() < 1e-9) return nearestU;  // the points lie on a line
+  const Eigen::Matrix<double, 3, 2> c = fit.solve(rhs);
+  return {c(0, 0), c(0, 1)};
+}
+
+}  // namespace
+
+std::vector<CoarsePileSolve> startFromSmallerPile(RunPlan& plan) {
+  const int coarseL = plan.pile.bottomCount / 2;
+  if (plan.settings.method != RelaxMethod::Newton || !plan.spec.relax.coarseStart ||
+      plan.pile.polygon || coarseL < kSmallestCoarsePile) {
+    return {};
+  }
+  ScenarioSpec spec = plan.spec;
+  spec.pile.bottomCount = coarseL;
+  RunPlan coarse = planRun(spec);
+  coarse.settings.residual = std::max(coarse.settings.residual, kCoarseResidual);
+  const std::vector<Vec2> lattice = coarse.world.particles.position;  // before its own start
+  std::vector<CoarsePileSolve> solves = startFromSmallerPile(coarse);
+
+  const auto start = std::chrono::steady_clock::now();
+  Simulation sim(coarse.world, coarse.settings);
+  const RelaxResult relaxed = sim.relax();
+  CoarsePileSolve& solve = solves.emplace_back();
+  solve.bottomCount = coarseL;
+  solve.iterations = relaxed.last.step;
+  solve.factorisations = relaxed.factorisations;
+  solve.converged = relaxed.converged();
+  if (solve.converged) {
+    std::vector<Vec2> u(lattice.size());
+    for (std::size_t i = 0; i < u.size(); ++i) {
+      u[i] = sim.world().particles.position[i] - lattice[i];
+    }
+    const double d0 = plan.pile.diameter;
+    const CellGrid grid(lattice, d0);
+    const double s = static_cast<double>(plan.pile.bottomCount) / coarseL;
+    const double scale = s * plan.derived.designOverlap / coarse.derived.designOverlap;
+    ParticleStore& p = plan.world.particles;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (p.isFixed(i)) continue;
+      p.position[i] += scale * interpolate(grid, lattice, u, (1.0 / s) * p.position[i], d0);
+    }
+    plan.settings.newtonFromLattice = false;
+  }
+  solve.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return solves;
+}
+
+}  // namespace granpile

@@ -1,0 +1,39 @@
+#pragma once
+/// Newton's start from the static state of a smaller pile of the same shape.
+///
+/// With the derived stiffness (the same largest overlap at every size) the strain of the static
+/// pile is nearly a function of x/L alone, so the static displacements of pile L are close to
+/// u_L(x) = s u_{L/s}(x/s) with s = L/(L/2) (times the ratio of the design overlaps when the
+/// stiffness is given): within 4.5 % of the largest displacement at L = 100, 0.6 % at L = 200
+/// (tests/unit/scenario/coarse_start_test.cpp). The pile L/2 is solved first (from L/4, down to
+/// kSmallestCoarsePile), its displacements are scaled and interpolated onto pile L, and Newton
+/// starts there.
+///
+/// Newton's iterations are spent finding which contacts open and close; from this estimate
+/// fewer are needed (at L = 400: 8 instead of 14 for the linear law, 9 instead of 24 for Hertz),
+/// and the smaller piles cost about an eighth of the last one each.
+
+#include <vector>
+
+#include "granpile/scenario/run_plan.hpp"
+
+namespace granpile {
+
+/// Piles below this bottom row are solved from the lattice.
+inline constexpr int kSmallestCoarsePile = 25;
+
+/// One smaller pile solved for the start.
+struct CoarsePileSolve {
+  int bottomCount = 0;      ///< its L
+  long iterations = 0;      ///< Newton iterations
+  long factorisations = 0;  ///< sparse factorisations
+  bool converged = false;   ///< reached the residual (otherwise the lattice start stands)
+  double seconds = 0.0;     ///< wall time of its own solve and interpolation
+};
+
+/// For a Newton disk pile with relax.coarse_start and L/2 >= kSmallestCoarsePile: moves
+/// plan.world's mobile particles to the estimate from pile L/2 and marks the start as near static
+/// (newtonFromLattice off). Returns the smaller piles solved, smallest first (empty when none was).
+std::vector<CoarsePileSolve> startFromSmallerPile(RunPlan& plan);
+
+}  // namespace granpile

@@ -1,0 +1,74 @@
+// Newton's start from a smaller pile: the static displacements of pile L/2, scaled by s = 2 and
+// read at x/2, estimate those of pile L to a few per cent.
+
+#include "granpile/scenario/coarse_start.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <string>
+
+#include "granpile/scenario/scenario_parser.hpp"
+#include "granpile/world/simulation.hpp"
+
+namespace granpile {
+namespace {
+
+RunPlan newtonPlan(const std::string& law, int bottomCount) {
+  const std::string path = std::string(GRANPILE_SOURCE_DIR) + "/scenarios/paper/" + law + ".toml";
+  return planRun(parseScenarioFile(path, {"pile.L=" + std::to_string(bottomCount),
+                                          "relax.method=\"newton\"", "relax.residual=1e-10"}));
+}
+
+class CoarseStart : public testing::TestWithParam<std::string> {};
+
+TEST_P(CoarseStart, EstimatesTheStaticDisplacementsFromThePileOfHalfTheSize) {
+  for (const int bottomCount : {100, 200}) {
+    const RunPlan lattice = newtonPlan(GetParam(), bottomCount);
+    RunPlan estimate = lattice;
+    const std::vector<CoarsePileSolve> solves = startFromSmallerPile(estimate);
+    ASSERT_FALSE(solves.empty());
+    EXPECT_EQ(solves.back().bottomCount, bottomCount / 2);
+    EXPECT_FALSE(estimate.settings.newtonFromLattice);
+    Simulation exact(lattice.world, lattice.settings);
+    ASSERT_TRUE(exact.relax().converged());
+    const ParticleStore& p = lattice.world.particles;
+    double largest = 0.0;
+    double worst = 0.0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const Vec2 u = exact.world().particles.position[i] - p.position[i];
+      const Vec2 guess = estimate.world.particles.position[i] - p.position[i];
+      largest = std::max(largest, length(u));
+      worst = std::max(worst, length(guess - u));
+    }
+    // The piles are alike only up to their discreteness (the apex, the steps of the slopes, the
+    // layer counts floor((L-1)/3)), so the estimate is off by a few per cent, less for larger
+    // piles: measured 4.5 % (linear) and 3.5 % (Hertz) of the largest displacement at L = 100,
+    // 0.56 % and 0.42 % at L = 200. Matching the heights or the base widths instead of L did
+    // worse (7.1 % and 4.9 % for the linear law at L = 100).
+    EXPECT_LT(worst, (bottomCount == 100 ? 0.06 : 0.01) * largest)
+        << "L = " << bottomCount << ": largest displacement " << largest;
+    std::printf("%s L = %d: estimate off by %.2f %% of the largest displacement\n",
+                GetParam().c_str(), bottomCount, 100.0 * worst / largest);
+  }
+}
+
+TEST(CoarseStartOff, LeavesTheLatticeWhenSwitchedOffOrTooSmall) {
+  RunPlan off = planRun(
+      parseScenarioFile(std::string(GRANPILE_SOURCE_DIR) + "/scenarios/paper/linear.toml",
+                        {"pile.L=100", "relax.method=\"newton\"", "relax.coarse_start=false"}));
+  const std::vector<Vec2> before = off.world.particles.position;
+  EXPECT_TRUE(startFromSmallerPile(off).empty());
+  EXPECT_EQ(off.world.particles.position, before);
+  EXPECT_TRUE(off.settings.newtonFromLattice);
+  RunPlan small = newtonPlan("linear", 49);  // L/2 = 24 is below the smallest coarse pile
+  EXPECT_TRUE(startFromSmallerPile(small).empty());
+  RunPlan md = planRun(parseScenarioFile(
+      std::string(GRANPILE_SOURCE_DIR) + "/scenarios/paper/linear.toml", {"pile.L=100"}));
+  EXPECT_TRUE(startFromSmallerPile(md).empty());
+}
+
+INSTANTIATE_TEST_SUITE_P(Laws, CoarseStart, testing::Values("linear", "hertz"));
+
+}  // namespace
+}  // namespace granpile
