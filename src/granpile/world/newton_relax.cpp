@@ -39,6 +39,7 @@ using Factorisation = Eigen::SimplicialLDLT<SparseMatrix, Eigen::Lower>;
 constexpr int kMaxCgIterations = 6;           // beyond this, factorise H anew
 constexpr double kCgResidual = 1e-2;          // conjugate gradients are tried below this
 constexpr double kShiftGrow = 4.0;            // mu while H + mu M is not positive definite
+constexpr long kMaxShiftSkips = 4;            // directions that keep the last shift at most
 constexpr int kEnergyMemory = 5;              // the non-monotone rule's reference energies
 constexpr double kSufficientDecrease = 1e-4;  // Armijo's constant
 constexpr int kMaxHalvings = 50;              // a step shorter than 2^-50 of Newton's: give up
@@ -110,11 +111,24 @@ class DirectionSolver {
       cgIterations_ += cg.iterations();
       if (cg.info() == Eigen::Success && d.dot(g) < 0.0) return d;
     }
-    // From a quarter of the last shift needed: where H stays indefinite over several iterations,
-    // one or two factorisations each instead of a search from zero.
-    double mu = lastShift_ / kShiftGrow < shiftScale ? 0.0 : lastShift_ / kShiftGrow;
+    // From a quarter of the last shift needed, not from zero. Where H stays indefinite over many
+    // iterations (a pile near a saddle) a quarter keeps failing, costing a second factorisation
+    // each time: after a failure the next 1, 2, then 4 directions start at the last shift (not
+    // more, so that a shift no longer needed does not slow the end for long).
+    const double lower = lastShift_ / kShiftGrow;
+    const bool tryLower = skipLower_ == 0;
+    double mu = !tryLower ? lastShift_ : lower < shiftScale ? 0.0 : lower;
+    const double first = mu;
     while (!factorise(mu == 0.0 ? h : shifted(h, mass, mu), patternId)) {
       mu = mu == 0.0 ? shiftScale : mu * kShiftGrow;
+    }
+    if (!tryLower) {
+      --skipLower_;
+    } else if (mu > first) {
+      skipBackoff_ = std::clamp(2 * skipBackoff_, 1L, kMaxShiftSkips);
+      skipLower_ = skipBackoff_;
+    } else {
+      skipBackoff_ = 0;
     }
     lastShift_ = mu;
     return -solve(g);
@@ -129,6 +143,8 @@ class DirectionSolver {
   long factorisations_ = 0;
   long cgIterations_ = 0;
   double lastShift_ = 0.0;  // the shift of the last direction by factorisation
+  long skipLower_ = 0;      // directions left that start at lastShift_, not a quarter of it
+  long skipBackoff_ = 0;    // how many the last failure of a quarter set
 };
 
 }  // namespace
