@@ -19,9 +19,10 @@ std::string where(const ScenarioSpec& spec, const std::string& key, const toml::
 }
 
 std::string gotType(const toml::node& node) {
-  std::ostringstream out;
-  out << "got a " << node.type();
-  return out.str();
+  std::ostringstream type;
+  type << node.type();
+  const bool vowel = std::string_view("aeiou").find(type.str().front()) != std::string_view::npos;
+  return fmt::format("got {} {}", vowel ? "an" : "a", type.str());
 }
 
 KeyValue readValue(const ScenarioSpec& spec, const std::string& key, const ScenarioKey& decl,
