@@ -6,6 +6,7 @@
 #include <cmath>
 #include <fstream>
 #include <sstream>
+#include <string_view>
 
 #include "granpile/core/errors.hpp"
 #include "granpile/scenario/scenario_schema.hpp"
