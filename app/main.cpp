@@ -86,7 +86,15 @@ int runAndWrite(const granpile::RunPlan& plan, const fs::path& out, const Checkp
     }
     return true;
   };
-  RunOutcome outcome = runPlan(plan, hook, resume);
+  int coarsePile = 0;
+  const auto coarseHook = [&](int bottomCount, const StateCheck&) {
+    if (bottomCount != coarsePile) {
+      progress.phase(fmt::format("Newton's start: the static pile with L = {}", bottomCount));
+      coarsePile = bottomCount;
+    }
+    return gSignal.load() == 0;
+  };
+  RunOutcome outcome = runPlan(plan, hook, resume, coarseHook);
   const StateCheck& last = outcome.relax.last;
   int status = 0;
   switch (outcome.relax.ending) {

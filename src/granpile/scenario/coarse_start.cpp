@@ -5,8 +5,6 @@
 #include <cmath>
 #include <unordered_map>
 
-#include "granpile/world/simulation.hpp"
-
 namespace granpile {
 namespace {
 
@@ -77,7 +75,7 @@ Vec2 interpolate(const CellGrid& grid, const std::vector<Vec2>& at, const std::v
 
 }  // namespace
 
-std::vector<CoarsePileSolve> startFromSmallerPile(RunPlan& plan) {
+std::vector<CoarsePileSolve> startFromSmallerPile(RunPlan& plan, const CoarseCheck& onCheck) {
   const int coarseL = plan.pile.bottomCount / 2;
   if (plan.settings.method != RelaxMethod::Newton || !plan.spec.relax.coarseStart ||
       plan.pile.polygon || coarseL < kSmallestCoarsePile) {
@@ -88,11 +86,12 @@ std::vector<CoarsePileSolve> startFromSmallerPile(RunPlan& plan) {
   RunPlan coarse = planRun(spec);
   coarse.settings.residual = std::max(coarse.settings.residual, kCoarseResidual);
   const std::vector<Vec2> lattice = coarse.world.particles.position;  // before its own start
-  std::vector<CoarsePileSolve> solves = startFromSmallerPile(coarse);
+  std::vector<CoarsePileSolve> solves = startFromSmallerPile(coarse, onCheck);
 
   const auto start = std::chrono::steady_clock::now();
   Simulation sim(coarse.world, coarse.settings);
-  const RelaxResult relaxed = sim.relax();
+  const RelaxResult relaxed =
+      sim.relax([&](const StateCheck& c) { return !onCheck || onCheck(coarseL, c); });
   CoarsePileSolve& solve = solves.emplace_back();
   solve.bottomCount = coarseL;
   solve.iterations = relaxed.last.step;

@@ -13,9 +13,11 @@
 /// fewer are needed (at L = 400: 8 instead of 14 for the linear law, 9 instead of 24 for Hertz),
 /// and the smaller piles cost about an eighth of the last one each.
 
+#include <functional>
 #include <vector>
 
 #include "granpile/scenario/run_plan.hpp"
+#include "granpile/world/simulation.hpp"
 
 namespace granpile {
 
@@ -31,9 +33,13 @@ struct CoarsePileSolve {
   double seconds = 0.0;     ///< wall time of its own solve and interpolation
 };
 
+/// Called after every Newton iteration of a smaller pile with its L; returning false stops that
+/// solve, and the pile above it starts from the lattice.
+using CoarseCheck = std::function<bool(int bottomCount, const StateCheck&)>;
+
 /// For a Newton disk pile with relax.coarse_start and L/2 >= kSmallestCoarsePile: moves
 /// plan.world's mobile particles to the estimate from pile L/2 and marks the start as near static
 /// (newtonFromLattice off). Returns the smaller piles solved, smallest first (empty when none was).
-std::vector<CoarsePileSolve> startFromSmallerPile(RunPlan& plan);
+std::vector<CoarsePileSolve> startFromSmallerPile(RunPlan& plan, const CoarseCheck& onCheck = {});
 
 }  // namespace granpile

@@ -12,12 +12,13 @@
 
 namespace granpile {
 
-RunOutcome runPlan(const RunPlan& plan, const RunHook& hook, const SimulationState* resume) {
+RunOutcome runPlan(const RunPlan& plan, const RunHook& hook, const SimulationState* resume,
+                   const CoarseCheck& onCoarseCheck) {
   RunOutcome out;
   out.plan = plan;
   const auto start = std::chrono::steady_clock::now();
   RunPlan started = plan;
-  if (resume == nullptr) out.coarsePiles = startFromSmallerPile(started);
+  if (resume == nullptr) out.coarsePiles = startFromSmallerPile(started, onCoarseCheck);
   Simulation sim(started.world, started.settings);
   if (resume != nullptr) sim.restore(*resume);
   out.relax = sim.relax([&](const StateCheck& c) { return !hook || hook(c, sim); });

@@ -32,8 +32,9 @@ struct RunOutcome {
 
 /// Relaxes the plan's pile (calling `hook` at each check) and analyses the final state. With
 /// `resume`, continues from that state (from a checkpoint of the same plan) instead of rest.
+/// Newton's smaller piles (coarse_start.hpp) call `onCoarseCheck` instead.
 RunOutcome runPlan(const RunPlan& plan, const RunHook& hook = {},
-                   const SimulationState* resume = nullptr);
+                   const SimulationState* resume = nullptr, const CoarseCheck& onCoarseCheck = {});
 
 /// The scenario as JSON, unset optional values as null.
 nlohmann::json scenarioJson(const ScenarioSpec& spec);
