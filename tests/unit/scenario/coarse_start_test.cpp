@@ -68,6 +68,25 @@ TEST(CoarseStartOff, LeavesTheLatticeWhenSwitchedOffOrTooSmall) {
   EXPECT_TRUE(startFromSmallerPile(md).empty());
 }
 
+TEST(CoarseStartStopped, LeavesTheLatticeAndSaysWhichPilesStopped) {
+  RunPlan plan = newtonPlan("linear", 100);
+  const std::vector<Vec2> before = plan.world.particles.position;
+  std::vector<int> asked;
+  const std::vector<CoarsePileSolve> solves =
+      startFromSmallerPile(plan, [&](int bottomCount, const StateCheck&) {
+        asked.push_back(bottomCount);
+        return false;  // as after SIGINT
+      });
+  ASSERT_EQ(solves.size(), 2U);
+  EXPECT_EQ(solves[0].bottomCount, 25);
+  EXPECT_EQ(solves[1].bottomCount, 50);
+  EXPECT_FALSE(solves[0].converged);
+  EXPECT_FALSE(solves[1].converged);
+  EXPECT_EQ(asked, (std::vector<int>{25, 50}));  // each stopped at its first check
+  EXPECT_EQ(plan.world.particles.position, before);
+  EXPECT_TRUE(plan.settings.newtonFromLattice);
+}
+
 INSTANTIATE_TEST_SUITE_P(Laws, CoarseStart, testing::Values("linear", "hertz"));
 
 }  // namespace
