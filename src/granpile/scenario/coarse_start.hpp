@@ -10,8 +10,8 @@
 /// starts there.
 ///
 /// Newton's iterations are spent finding which contacts open and close; from this estimate
-/// fewer are needed (at L = 400: 8 instead of 14 for the linear law, 9 instead of 24 for Hertz),
-/// and the smaller piles cost about an eighth of the last one each.
+/// fewer are needed (at L = 400: 7 instead of 13 for the linear law, 8 instead of 24 for Hertz),
+/// and the smaller piles cost 0.25 s of the 1.7 s (docs/performance.md).
 
 #include <functional>
 #include <vector>
