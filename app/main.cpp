@@ -113,11 +113,13 @@ int runAndWrite(const granpile::RunPlan& plan, const fs::path& out, const Checkp
                       gSignal.load() == SIGINT ? "SIGINT" : "SIGTERM", last.step);
       break;
   }
-  progress.phase(fmt::format("{} after {} steps ({:.2f} s): KE/PE = {:.2e}, residual = {:.2e}",
-                             status == 0                   ? "static"
-                             : status == kExitNotConverged ? "step limit reached, NOT static"
-                                                           : "run cut short, NOT static",
-                             last.step, outcome.wallSeconds, last.keOverPe, last.maxResidual));
+  progress.phase(fmt::format(
+      "{} after {} {} ({:.2f} s): KE/PE = {:.2e}, residual = {:.2e}",
+      status == 0                   ? "static"
+      : status == kExitNotConverged ? "step limit reached, NOT static"
+                                    : "run cut short, NOT static",
+      last.step, plan.settings.method == RelaxMethod::Newton ? "Newton iterations" : "steps",
+      outcome.wallSeconds, last.keOverPe, last.maxResidual));
   if (!outcome.relax.reason.empty()) {
     progress.phase(outcome.relax.reason);
     checkpoint(outcome.finalState);

@@ -37,8 +37,10 @@ double ProgressReporter::estimateSecondsLeft(const StateCheck& c) const {
 
 void ProgressReporter::onCheck(const StateCheck& c) {
   if (c.rampDone && !rampReported_) {
-    rampReported_ = true;
-    if (!terminal_) phase(fmt::format("gravity at full strength after {} steps", c.step));
+    rampReported_ = true;  // FIRE and Newton have no ramp: full gravity from the start
+    if (settings_.rampTime > 0.0 && !terminal_) {
+      phase(fmt::format("gravity at full strength after {} steps", c.step));
+    }
   }
   const auto now = std::chrono::steady_clock::now();
   if (terminal_ && now - lastPrint_ > std::chrono::milliseconds(200) && previous_.step > 0) {
