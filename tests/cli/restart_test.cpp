@@ -33,6 +33,9 @@ nlohmann::json summaryWithoutRunEnvironment(const fs::path& dir) {
   auto summary = nlohmann::json::parse(readFile(dir / "summary.json"));
   summary.erase("wall_seconds");  // how long and on how many threads it ran,
   summary.erase("threads");       // not what it computed
+  if (summary["newton"].is_object()) {
+    for (auto& pile : summary["newton"]["coarse_piles"]) pile.erase("seconds");
+  }
   return summary;
 }
 
@@ -214,6 +217,21 @@ TEST_F(Restart, OneAndTwoThreadsGiveBitIdenticalOutputs) {
   expectSameOutputs(dir_ / "one", dir_ / "two");
   const auto summary = nlohmann::json::parse(readFile(dir_ / "two/summary.json"));
   EXPECT_EQ(summary["threads"], 2);
+}
+
+// Newton, from the smaller piles L = 31, 62 and 125: the same static state, bit for bit.
+TEST_F(Restart, NewtonGivesBitIdenticalOutputsOnOneAndTwoThreads) {
+  const fs::path scenario =
+      write("newton.toml", "[pile]\nL = 250\n[relax]\nmethod = \"newton\"\nresidual = 1e-10\n");
+  for (const char* threads : {"1", "2"}) {
+    ASSERT_EQ(granpile("run " + scenario.string() + " --threads " + threads + " --out " +
+                       (dir_ / threads).string())
+                  .status,
+              0);
+  }
+  expectSameOutputs(dir_ / "1", dir_ / "2");
+  const auto summary = nlohmann::json::parse(readFile(dir_ / "2/summary.json"));
+  EXPECT_EQ(summary["newton"]["coarse_piles"].size(), 3U);
 }
 
 }  // namespace
