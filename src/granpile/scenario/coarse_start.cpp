@@ -16,19 +16,20 @@ constexpr double kFitRadius = 1.5;
 // The particles of a pile by square cells of side d0, for the neighbourhood of a point.
 class CellGrid {
  public:
-  CellGrid(const std::vector<Vec2>& points, double cell) : points_(points), cell_(cell) {
+  // Cells as wide as `radius`: the points within it of q lie in q's cell or the 8 around it.
+  CellGrid(const std::vector<Vec2>& points, double radius) : points_(points), cell_(radius) {
     for (std::size_t i = 0; i < points.size(); ++i) cells_[key(cellOf(points[i]))].push_back(i);
   }
-  // fn(index) for every point within `radius` (at most 2 cells) of q.
+  // fn(index) for every point within the radius of q.
   template <class Fn>
-  void near(Vec2 q, double radius, Fn&& fn) const {
+  void near(Vec2 q, Fn&& fn) const {
     const auto [cx, cz] = cellOf(q);
-    for (long a = -2; a <= 2; ++a) {
-      for (long b = -2; b <= 2; ++b) {
+    for (long a = -1; a <= 1; ++a) {
+      for (long b = -1; b <= 1; ++b) {
         const auto it = cells_.find(key({cx + a, cz + b}));
         if (it == cells_.end()) continue;
         for (const std::size_t i : it->second) {
-          if (length(points_[i] - q) <= radius) fn(i);
+          if (length(points_[i] - q) <= cell_) fn(i);
         }
       }
     }
@@ -53,7 +54,7 @@ Vec2 interpolate(const CellGrid& grid, const std::vector<Vec2>& at, const std::v
   int count = 0;
   double nearest = INFINITY;
   Vec2 nearestU{};
-  grid.near(q, kFitRadius * d0, [&](std::size_t i) {
+  grid.near(q, [&](std::size_t i) {
     const Vec2 r = (1.0 / d0) * (at[i] - q);
     const double w = 1.0 / (1e-3 + dot(r, r));  // nearly interpolating at a lattice site
     const Eigen::Vector3d phi(1.0, r.x, r.z);
@@ -103,7 +104,7 @@ std::vector<CoarsePileSolve> startFromSmallerPile(RunPlan& plan, const CoarseChe
       u[i] = sim.world().particles.position[i] - lattice[i];
     }
     const double d0 = plan.pile.diameter;
-    const CellGrid grid(lattice, d0);
+    const CellGrid grid(lattice, kFitRadius * d0);
     const double s = static_cast<double>(plan.pile.bottomCount) / coarseL;
     const double scale = s * plan.derived.designOverlap / coarse.derived.designOverlap;
     ParticleStore& p = plan.world.particles;
