@@ -11,3 +11,9 @@ endif()
 if(GRANPILE_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
 endif()
+# CHOLMOD (Debian's libsuitesparse-dev) ships neither a CMake package nor a pkg-config file.
+find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
+add_library(SuiteSparse::CHOLMOD UNKNOWN IMPORTED)
+set_target_properties(SuiteSparse::CHOLMOD PROPERTIES IMPORTED_LOCATION "${CHOLMOD_LIBRARY}"
+                                                      INTERFACE_INCLUDE_DIRECTORIES "${CHOLMOD_INCLUDE_DIR}")

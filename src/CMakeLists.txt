@@ -8,6 +8,7 @@ add_library(granpile_core STATIC
   granpile/world/simulation.cpp
   granpile/world/pile_energy.cpp
   granpile/world/newton_relax.cpp
+  granpile/world/sparse_cholesky.cpp
   granpile/scenario/pile_builder.cpp
   granpile/scenario/scenario_schema.cpp
   granpile/scenario/scenario_parser.cpp
@@ -28,7 +29,7 @@ target_compile_features(granpile_core PUBLIC cxx_std_20)
 target_compile_options(granpile_core PUBLIC -ffp-contract=off)
 target_link_libraries(granpile_core PUBLIC fmt::fmt nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX
                                      Eigen3::Eigen
-                                     PRIVATE tomlplusplus::tomlplusplus)
+                                     PRIVATE tomlplusplus::tomlplusplus SuiteSparse::CHOLMOD)
 target_compile_definitions(granpile_core PUBLIC GRANPILE_VERSION="${PROJECT_VERSION}")
 granpile_set_warnings(granpile_core)
 granpile_set_sanitizers(granpile_core)

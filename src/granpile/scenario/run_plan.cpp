@@ -18,6 +18,10 @@ constexpr double kStepsPerContact = 50.0;       // dt = t_c / 50
 constexpr double kGlobalDampingPerOmega = 1.5;  // measured best on the L = 100 piles
 constexpr double kRampPeriods = 0.5;            // ramp over half a period pi/omega_1
 constexpr long kMinKeRisingChecks = 50;         // the KE-rising abort's least window
+// Newton factorises supernodally from here on: Eigen's simplicial LDL^T was 1.2x faster at 52 934
+// unknowns (L = 400), CHOLMOD's supernodal LL^T 1.2x faster at 162 634 (L = 700) and 3x at
+// 332 334 (L = 1000), on the piles' final Hessians (docs/performance.md).
+constexpr std::size_t kSupernodalUnknowns = 100000;
 constexpr double kLatticeModeFactor = 6.0;      // omega_max^2 <= 6 k_lin/m on the lattice
 
 class Checker {
@@ -113,6 +117,12 @@ void checkConsistency(const ScenarioSpec& s, const Checker& c) {
   if (s.relax.method != "md" && s.relax.method != "fire" && s.relax.method != "newton") {
     c.fail("relax.method",
            fmt::format("must be \"md\", \"fire\" or \"newton\" (got \"{}\")", s.relax.method));
+  }
+  if (s.relax.factorisation != "auto" && s.relax.factorisation != "simplicial" &&
+      s.relax.factorisation != "supernodal") {
+    c.fail("relax.factorisation",
+           fmt::format("must be \"auto\", \"simplicial\" or \"supernodal\" (got \"{}\")",
+                       s.relax.factorisation));
   }
   if (s.relax.method != "md" && c.given("gravity.ramp_time")) {
     c.fail("gravity.ramp_time",
@@ -261,6 +271,14 @@ RunPlan resolveRun(const ScenarioSpec& spec) {
 RunPlan planRun(const ScenarioSpec& spec) {
   RunPlan plan = resolveRun(spec);
   plan.world.particles = buildPile30(plan.pile);
+  const ParticleStore& p = plan.world.particles;
+  std::size_t unknowns = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) unknowns += p.isFixed(i) ? 0 : 2;
+  const std::string& kind = spec.relax.factorisation;
+  plan.settings.cholesky =
+      kind == "supernodal" || (kind == "auto" && unknowns >= kSupernodalUnknowns)
+          ? CholeskyKind::Supernodal
+          : CholeskyKind::Simplicial;
   return plan;
 }
 

@@ -159,6 +159,14 @@ std::vector<ScenarioKey> makeKeys() {
        "\"newton\": start from the static pile with L/2 (itself solved so, down to L = 25), "
        "scaled and interpolated; false: from the lattice",
        [](S& s, const V& v) { s.relax.coarseStart = std::get<bool>(v); }},
+      {"relax.factorisation",
+       KeyType::Text,
+       "-",
+       {},
+       "\"auto\"",
+       "\"newton\": the sparse Cholesky factorisation, \"simplicial\" (Eigen's LDL^T), "
+       "\"supernodal\" (CHOLMOD's LL^T) or \"auto\" (supernodal from 150 000 unknowns)",
+       [](S& s, const V& v) { s.relax.factorisation = std::get<std::string>(v); }},
       {"relax.global_damping", KeyType::Number, "1/s", nonNegative(), "1.5 omega_1",
        "global viscous damping gamma: a = F/m - gamma v",
        [](S& s, const V& v) { s.relax.globalDamping = num(v); }},

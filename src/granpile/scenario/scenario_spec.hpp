@@ -44,10 +44,11 @@ struct GravitySection {
 
 /// [relax]
 struct RelaxSection {
-  std::string method = "md";            ///< "md" (damped Gear MD) or "fire" (FIRE 2.0)
+  std::string method = "md";            ///< "md" (damped Gear MD), "fire" (FIRE 2.0) or "newton"
   std::optional<double> dt;             ///< s; default t_c / 50
   bool checkDt = true;                  ///< refuse an unstable dt
   bool coarseStart = true;              ///< Newton: start from the static pile L/2
+  std::string factorisation = "auto";   ///< Newton: "auto", "simplicial" or "supernodal"
   std::optional<double> globalDamping;  ///< 1/s; default from the pile's slowest mode
   double keOverPe = 1e-8;               ///< E_kin/E_pot threshold
   double residual = 1e-4;               ///< max |F_i|/(m_i g) threshold

@@ -21,7 +21,6 @@
 // lowers Pi, and the minimisation starts again.
 
 #include <Eigen/IterativeLinearSolvers>
-#include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <cmath>
 #include <deque>
@@ -29,12 +28,12 @@
 
 #include "granpile/world/pile_energy.hpp"
 #include "granpile/world/simulation.hpp"
+#include "granpile/world/sparse_cholesky.hpp"
 
 namespace granpile {
 namespace {
 
 using SparseMatrix = Eigen::SparseMatrix<double>;
-using Factorisation = Eigen::SimplicialLDLT<SparseMatrix, Eigen::Lower>;
 
 constexpr int kMaxCgIterations = 6;           // beyond this, factorise H anew
 constexpr double kCgResidual = 1e-2;          // conjugate gradients are tried below this
@@ -57,7 +56,7 @@ SparseMatrix shifted(const SparseMatrix& h, const Eigen::VectorXd& mass, double 
 // Eigen's preconditioner interface around a factorisation made for an earlier Hessian.
 class EarlierFactorisation {
  public:
-  void use(const Factorisation& f) { f_ = &f; }
+  void use(const SparseCholesky& f) { f_ = &f; }
   template <class Matrix>
   EarlierFactorisation& analyzePattern(const Matrix&) {
     return *this;
@@ -74,22 +73,22 @@ class EarlierFactorisation {
   Eigen::ComputationInfo info() const { return Eigen::Success; }
 
  private:
-  const Factorisation* f_ = nullptr;
+  const SparseCholesky* f_ = nullptr;
 };
 
 // Newton directions and the factorisations behind them; the fill-reducing ordering is computed
 // once per pattern (the Hessian's pattern changes only with the neighbour list).
 class DirectionSolver {
  public:
-  // True when a^-1 exists and every pivot is positive: a positive definite `a`.
+  explicit DirectionSolver(CholeskyKind kind) : f_(kind) {}
+  // True when `a` is positive definite.
   bool factorise(const SparseMatrix& a, long patternId) {
     if (patternId != pattern_) {
-      f_.analyzePattern(a);
+      f_.analyse(a);
       pattern_ = patternId;
     }
-    f_.factorize(a);
     ++factorisations_;
-    valid_ = f_.info() == Eigen::Success && a.rows() > 0 && f_.vectorD().minCoeff() > 0.0;
+    valid_ = f_.factorise(a);
     return valid_;
   }
   Eigen::VectorXd solve(const Eigen::VectorXd& b) const { return f_.solve(b); }
@@ -137,7 +136,7 @@ class DirectionSolver {
   long cgIterations() const { return cgIterations_; }
 
  private:
-  Factorisation f_;
+  SparseCholesky f_;
   long pattern_ = -1;
   bool valid_ = false;
   long factorisations_ = 0;
@@ -178,7 +177,7 @@ RelaxResult Simulation::relaxByNewton(const CheckCallback& onCheck) {
   };
 
   RelaxResult result;
-  DirectionSolver solver;
+  DirectionSolver solver(settings_.cholesky);
   HessianPattern h;
   long hPattern = -1;  // the neighbour-list build h was made for
   const auto assemble = [&](const Eigen::VectorXd& x, double touchingGap) {

@@ -10,6 +10,12 @@ enum class RelaxMethod {
   Newton,  ///< Newton's method on the potential energy with the exact Hessian (disk laws)
 };
 
+/// The sparse Cholesky factorisation behind Newton's directions (world/sparse_cholesky.hpp).
+enum class CholeskyKind {
+  Simplicial,  ///< Eigen's simplicial LDL^T: faster for small factors
+  Supernodal,  ///< CHOLMOD's supernodal LL^T: faster for large ones
+};
+
 struct RelaxSettings {
   RelaxMethod method = RelaxMethod::Md;  ///< the relaxation method
   double dt = 0.0;                       ///< s, time step
@@ -25,6 +31,7 @@ struct RelaxSettings {
   /// Newton: the start is the untouched lattice, not an estimate of the static state, so the
   /// first step closes the touching contacts and a nonlinear law starts from the linear one.
   bool newtonFromLattice = true;
+  CholeskyKind cholesky = CholeskyKind::Simplicial;  ///< Newton's factorisation
 };
 
 }  // namespace granpile

@@ -1,0 +1,53 @@
+#include "granpile/world/sparse_cholesky.hpp"
+
+#include <Eigen/CholmodSupport>
+#include <Eigen/SparseCholesky>
+#include <variant>
+
+namespace granpile {
+
+using SparseMatrix = Eigen::SparseMatrix<double>;
+using Simplicial = Eigen::SimplicialLDLT<SparseMatrix, Eigen::Lower>;
+using Supernodal = Eigen::CholmodSupernodalLLT<SparseMatrix, Eigen::Lower>;
+
+struct SparseCholesky::Factors {
+  std::variant<Simplicial, Supernodal> f;
+};
+
+SparseCholesky::SparseCholesky(CholeskyKind kind) : factors_(std::make_unique<Factors>()) {
+  if (kind == CholeskyKind::Simplicial) return;
+  cholmod_common& c = factors_->f.emplace<Supernodal>().cholmod();
+  // AMD alone: on the L = 1000 Hessian METIS gave the same factor time and a 6x slower analysis.
+  c.nmethods = 1;
+  c.method[0].ordering = CHOLMOD_AMD;
+  c.postorder = 1;
+  // A matrix that is not positive definite is an answer here, not an error to print.
+  c.print = 0;
+}
+
+SparseCholesky::~SparseCholesky() = default;
+
+void SparseCholesky::analyse(const SparseMatrix& lower) {
+  std::visit([&](auto& f) { f.analyzePattern(lower); }, factors_->f);
+}
+
+bool SparseCholesky::factorise(const SparseMatrix& lower) {
+  if (lower.rows() == 0) return false;
+  return std::visit(
+      [&](auto& f) {
+        f.factorize(lower);
+        if (f.info() != Eigen::Success) return false;
+        if constexpr (std::is_same_v<std::decay_t<decltype(f)>, Simplicial>) {
+          return f.vectorD().minCoeff() > 0.0;
+        } else {
+          return true;  // LL^T stops at the first pivot that is not positive
+        }
+      },
+      factors_->f);
+}
+
+Eigen::VectorXd SparseCholesky::solve(const Eigen::VectorXd& b) const {
+  return std::visit([&](const auto& f) -> Eigen::VectorXd { return f.solve(b); }, factors_->f);
+}
+
+}  // namespace granpile

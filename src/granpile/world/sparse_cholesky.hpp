@@ -1,0 +1,39 @@
+#pragma once
+/// SparseCholesky: the factorisation behind Newton's directions, of a symmetric matrix given by
+/// its lower triangle, and whether that matrix is positive definite.
+///
+/// Two kinds, the same answers to round-off: Eigen's simplicial LDL^T (positive definite when
+/// every pivot D > 0, Sylvester's inertia), and CHOLMOD's supernodal LL^T from SuiteSparse, which
+/// runs dense BLAS kernels on blocks of columns (positive definite when it runs to the last
+/// column). The supernodal one pays only for large factors: on the L = 1000 pile's Hessian it is
+/// 3x faster, on the L = 100 one 4x slower (docs/performance.md).
+
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+#include <memory>
+
+#include "granpile/world/relax_settings.hpp"
+
+namespace granpile {
+
+class SparseCholesky {
+ public:
+  explicit SparseCholesky(CholeskyKind kind);
+  ~SparseCholesky();
+  SparseCholesky(const SparseCholesky&) = delete;
+  SparseCholesky& operator=(const SparseCholesky&) = delete;
+
+  /// The fill-reducing ordering and the factor's structure for the pattern of `lower`.
+  void analyse(const Eigen::SparseMatrix<double>& lower);
+  /// Factorises `lower`, whose pattern was analysed; true when it is positive definite, and only
+  /// then is solve() defined.
+  bool factorise(const Eigen::SparseMatrix<double>& lower);
+  /// x with A x = b for the last positive definite A.
+  Eigen::VectorXd solve(const Eigen::VectorXd& b) const;
+
+ private:
+  struct Factors;
+  std::unique_ptr<Factors> factors_;
+};
+
+}  // namespace granpile
