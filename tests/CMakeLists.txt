@@ -11,6 +11,7 @@ add_executable(granpile_tests
   unit/scenario/fuzz_corpus_test.cpp
   unit/scenario/coarse_start_test.cpp
   unit/analysis/stress_test.cpp
+  unit/world/sparse_cholesky_test.cpp
   physics/collision_test.cpp
   physics/resting_disk_test.cpp
   physics/paper_pile_test.cpp

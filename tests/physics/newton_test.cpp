@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 #include <set>
 #include <string>
 #include <utility>
@@ -60,22 +61,29 @@ std::set<std::pair<std::uint32_t, std::uint32_t>> contactSet(const RunOutcome& o
   return s;
 }
 
-// L = 40 starts from the lattice; L = 100 from the static pile L = 50 (itself from L = 25) and,
-// with relax.coarse_start = false, from the lattice: every start must land on MD's state.
+// L = 40 starts from the lattice; L = 100 from the static pile L = 50 (itself from L = 25), with
+// relax.coarse_start = false from the lattice, and with CHOLMOD's supernodal factorisation
+// instead of the simplicial one that "auto" takes at this size: every run must land on MD's
+// state.
 TEST_P(NewtonLaw, ReachesMdsStaticStateQuadraticallyAndAtAMinimum) {
   struct Start {
     const char* size;
-    const char* coarse;
+    const char* option;
     std::vector<int> coarsePiles;
   };
+  std::map<std::string, RunOutcome> mdOf;  // by size
   for (const Start& start : {Start{"pile.L=40", "relax.coarse_start=true", {}},
                              Start{"pile.L=100", "relax.coarse_start=true", {25, 50}},
-                             Start{"pile.L=100", "relax.coarse_start=false", {}}}) {
-    const std::string label = std::string(start.size) + " " + start.coarse;
-    const RunOutcome md =
-        relaxPaperPile(GetParam(), {start.size, "relax.residual=1e-8", "relax.ke_over_pe=1e-20"});
+                             Start{"pile.L=100", "relax.coarse_start=false", {}},
+                             Start{"pile.L=100", "relax.factorisation=\"supernodal\"", {25, 50}}}) {
+    const std::string label = std::string(start.size) + " " + start.option;
+    if (!mdOf.contains(start.size)) {
+      mdOf.emplace(start.size, relaxPaperPile(GetParam(), {start.size, "relax.residual=1e-8",
+                                                           "relax.ke_over_pe=1e-20"}));
+    }
+    const RunOutcome& md = mdOf.at(start.size);
     const RunOutcome nt = relaxPaperPile(
-        GetParam(), {start.size, start.coarse, "relax.residual=1e-10", "relax.method=\"newton\""});
+        GetParam(), {start.size, start.option, "relax.residual=1e-10", "relax.method=\"newton\""});
     ASSERT_TRUE(md.relax.converged()) << label;
     ASSERT_TRUE(nt.relax.converged()) << label << " " << nt.relax.reason;
     std::vector<int> coarsePiles;
@@ -115,7 +123,10 @@ TEST_P(NewtonLaw, ReachesMdsStaticStateQuadraticallyAndAtAMinimum) {
 
 INSTANTIATE_TEST_SUITE_P(Laws, NewtonLaw, testing::Values("linear", "hertz"));
 
-TEST(Newton, LeavesASaddleForAMinimum) {
+// With either factorisation, which must each see the saddle's negative curvature.
+class NewtonSaddle : public testing::TestWithParam<CholeskyKind> {};
+
+TEST_P(NewtonSaddle, LeavesASaddleForAMinimum) {
   // A disk balanced on top of a fixed one is in equilibrium, but a saddle of the energy: rolling
   // sideways lowers it, and it rolls about 7 degrees down the fixed disk onto one of two more at
   // (+-d, d/2). Soft contacts (overlap 1 % of d) keep it on the fixed disk as it rolls.
@@ -133,6 +144,7 @@ TEST(Newton, LeavesASaddleForAMinimum) {
   settings.residual = 1e-10;
   settings.skin = 0.5 * r;
   settings.maxSteps = 200;
+  settings.cholesky = GetParam();
   Simulation sim(world, settings);
   const double before = sim.world().particles.position[3].z;
   const RelaxResult result = sim.relax();
@@ -145,6 +157,9 @@ TEST(Newton, LeavesASaddleForAMinimum) {
   EXPECT_LT(x.z, before);  // and lost height
   EXPECT_EQ(sim.contacts().size(), 2u);
 }
+
+INSTANTIATE_TEST_SUITE_P(Factorisations, NewtonSaddle,
+                         testing::Values(CholeskyKind::Simplicial, CholeskyKind::Supernodal));
 
 }  // namespace
 }  // namespace granpile

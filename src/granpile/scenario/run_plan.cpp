@@ -22,7 +22,7 @@ constexpr long kMinKeRisingChecks = 50;         // the KE-rising abort's least w
 // unknowns (L = 400), CHOLMOD's supernodal LL^T 1.2x faster at 162 634 (L = 700) and 3x at
 // 332 334 (L = 1000), on the piles' final Hessians (docs/performance.md).
 constexpr std::size_t kSupernodalUnknowns = 100000;
-constexpr double kLatticeModeFactor = 6.0;      // omega_max^2 <= 6 k_lin/m on the lattice
+constexpr double kLatticeModeFactor = 6.0;  // omega_max^2 <= 6 k_lin/m on the lattice
 
 class Checker {
  public:

@@ -65,6 +65,9 @@ TEST(ScenarioErrors, OutOfRangeValuesNameKeyAndRange) {
   const std::string e = errorOf("[contact]\ne = 1.5\n");
   EXPECT_THAT(e, HasSubstr("contact.e must be one of 0 (linear), 0.5 (hertz)"));
   EXPECT_THAT(errorOf("[contact]\nrestitution = 1.5\n"), HasSubstr("contact.restitution"));
+  EXPECT_THAT(errorOf("[relax]\nfactorisation = \"cholesky\"\n"),
+              HasSubstr("relax.factorisation must be \"auto\", \"simplicial\" or "
+                        "\"supernodal\" (got \"cholesky\")"));
 }
 
 TEST(ScenarioErrors, ContradictoryOptionsAreRejected) {
@@ -102,6 +105,26 @@ TEST(ScenarioPlan, DerivesStiffnessFromTheDesignOverlap) {
   const double fmax = 33 * plan.derived.mass * 9.81 / std::sqrt(3.0);
   EXPECT_NEAR(plan.derived.stiffness * std::pow(2e-4 * 1.5e-3, 1.5), fmax, 1e-9 * fmax);
   EXPECT_NEAR(plan.settings.dt, plan.derived.contactTime / 50.0, 1e-18);
+}
+
+TEST(ScenarioPlan, NewtonFactorisesSupernodallyFromAHundredThousandUnknowns) {
+  const auto kindAt = [](int L, const std::string& factorisation) {
+    const RunPlan plan = planRun(parseScenarioText(
+        "", "x", {"pile.L=" + std::to_string(L), "relax.factorisation=" + factorisation}));
+    std::size_t unknowns = 0;
+    for (std::size_t i = 0; i < plan.world.particles.size(); ++i) {
+      unknowns += plan.world.particles.isFixed(i) ? 0 : 2;
+    }
+    return std::pair{unknowns, plan.settings.cholesky};
+  };
+  const auto [below, smallKind] = kindAt(540, "\"auto\"");
+  EXPECT_LT(below, 100000u);
+  EXPECT_EQ(smallKind, CholeskyKind::Simplicial);
+  const auto [above, largeKind] = kindAt(560, "\"auto\"");
+  EXPECT_GE(above, 100000u);
+  EXPECT_EQ(largeKind, CholeskyKind::Supernodal);
+  EXPECT_EQ(kindAt(560, "\"simplicial\"").second, CholeskyKind::Simplicial);
+  EXPECT_EQ(kindAt(40, "\"supernodal\"").second, CholeskyKind::Supernodal);
 }
 
 TEST(ScenarioPlan, RestitutionGivesTheAnalyticDashpot) {

@@ -1,0 +1,49 @@
+// Both factorisations behind Newton's directions solve a positive definite system as a dense
+// Cholesky does, and both call a matrix with one negative eigenvalue what it is.
+
+#include "granpile/world/sparse_cholesky.hpp"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+namespace granpile {
+namespace {
+
+// The lower triangle of tridiag(-1, 2 + shift, -1), n x n: eigenvalues
+// 2 - 2 cos(k pi / (n + 1)) + shift, k = 1..n.
+Eigen::SparseMatrix<double> laplacian(int n, double shift) {
+  std::vector<Eigen::Triplet<double>> t;
+  for (int i = 0; i < n; ++i) {
+    t.emplace_back(i, i, 2.0 + shift);
+    if (i + 1 < n) t.emplace_back(i + 1, i, -1.0);
+  }
+  Eigen::SparseMatrix<double> a(n, n);
+  a.setFromTriplets(t.begin(), t.end());
+  return a;
+}
+
+TEST(SparseCholesky, SolvesLikeADenseCholeskyAndSeesANegativeEigenvalue) {
+  const int n = 200;
+  const double lowest = 2.0 - 2.0 * std::cos(std::numbers::pi / (n + 1));  // 2.4e-4
+  const Eigen::SparseMatrix<double> definite = laplacian(n, 1e-2);
+  const Eigen::SparseMatrix<double> indefinite = laplacian(n, -2.0 * lowest);  // one below 0
+  const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(n, -1.0, 3.0);
+  const Eigen::MatrixXd dense = Eigen::MatrixXd(definite).selfadjointView<Eigen::Lower>();
+  const Eigen::VectorXd expected = dense.llt().solve(b);
+  for (const CholeskyKind kind : {CholeskyKind::Simplicial, CholeskyKind::Supernodal}) {
+    SparseCholesky f(kind);
+    f.analyse(definite);
+    ASSERT_TRUE(f.factorise(definite));
+    EXPECT_LT((f.solve(b) - expected).norm(), 1e-12 * expected.norm());
+    EXPECT_FALSE(f.factorise(indefinite));
+    EXPECT_TRUE(f.factorise(definite));  // the same analysis serves again
+    EXPECT_LT((f.solve(b) - expected).norm(), 1e-12 * expected.norm());
+  }
+}
+
+}  // namespace
+}  // namespace granpile
