@@ -3,6 +3,7 @@
 // checkpoint; bad checkpoints are refused. And a run is deterministic.
 
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <gmock/gmock.h>
 #include <signal.h>
 #include <spawn.h>
@@ -219,19 +220,26 @@ TEST_F(Restart, OneAndTwoThreadsGiveBitIdenticalOutputs) {
   EXPECT_EQ(summary["threads"], 2);
 }
 
-// Newton, from the smaller piles L = 31, 62 and 125: the same static state, bit for bit.
+// Newton, from the smaller piles L = 31, 62 and 125: the same static state, bit for bit, with
+// either factorisation ("auto" takes the simplicial one at this size).
 TEST_F(Restart, NewtonGivesBitIdenticalOutputsOnOneAndTwoThreads) {
-  const fs::path scenario =
-      write("newton.toml", "[pile]\nL = 250\n[relax]\nmethod = \"newton\"\nresidual = 1e-10\n");
-  for (const char* threads : {"1", "2"}) {
-    ASSERT_EQ(granpile("run " + scenario.string() + " --threads " + threads + " --out " +
-                       (dir_ / threads).string())
-                  .status,
-              0);
+  for (const char* factorisation : {"simplicial", "supernodal"}) {
+    const std::string name = factorisation;
+    const fs::path scenario =
+        write(name + ".toml", fmt::format("[pile]\nL = 250\n[relax]\nmethod = \"newton\"\n"
+                                          "residual = 1e-10\nfactorisation = \"{}\"\n",
+                                          factorisation));
+    for (const char* threads : {"1", "2"}) {
+      ASSERT_EQ(granpile("run " + scenario.string() + " --threads " + threads + " --out " +
+                         (dir_ / (name + threads)).string())
+                    .status,
+                0);
+    }
+    expectSameOutputs(dir_ / (name + "1"), dir_ / (name + "2"));
+    const auto summary = nlohmann::json::parse(readFile(dir_ / (name + "2/summary.json")));
+    EXPECT_EQ(summary["newton"]["coarse_piles"].size(), 3U);
+    EXPECT_EQ(summary["newton"]["factorisation"], factorisation);
   }
-  expectSameOutputs(dir_ / "1", dir_ / "2");
-  const auto summary = nlohmann::json::parse(readFile(dir_ / "2/summary.json"));
-  EXPECT_EQ(summary["newton"]["coarse_piles"].size(), 3U);
 }
 
 }  // namespace

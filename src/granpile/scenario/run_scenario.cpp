@@ -131,6 +131,9 @@ nlohmann::json summaryJson(const RunOutcome& o) {
                             {"minimum_verified", o.relax.minimumVerified},
                             {"negative_curvature_escapes", o.relax.negativeCurvatureEscapes},
                             {"residual_from_positions", o.relax.residualFromPositions},
+                            {"factorisation", plan.settings.cholesky == CholeskyKind::Supernodal
+                                                  ? "supernodal"
+                                                  : "simplicial"},
                             {"factorisations", o.relax.factorisations},
                             {"cg_iterations", o.relax.cgIterations},
                             {"coarse_piles", coarsePilesJson(o.coarsePiles)},
