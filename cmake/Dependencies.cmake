@@ -11,9 +11,14 @@ endif()
 if(GRANPILE_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
 endif()
-# CHOLMOD (Debian's libsuitesparse-dev) ships neither a CMake package nor a pkg-config file.
-find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
-find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
-add_library(SuiteSparse::CHOLMOD UNKNOWN IMPORTED)
-set_target_properties(SuiteSparse::CHOLMOD PROPERTIES IMPORTED_LOCATION "${CHOLMOD_LIBRARY}"
-                                                      INTERFACE_INCLUDE_DIRECTORIES "${CHOLMOD_INCLUDE_DIR}")
+# SuiteSparse's CHOLMOD and AMD (Debian's libsuitesparse-dev) ship neither CMake packages nor
+# pkg-config files.
+find_path(SUITESPARSE_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
+foreach(component CHOLMOD AMD)
+  string(TOLOWER ${component} name)
+  find_library(${component}_LIBRARY ${name} REQUIRED)
+  add_library(SuiteSparse::${component} UNKNOWN IMPORTED)
+  set_target_properties(SuiteSparse::${component} PROPERTIES
+                        IMPORTED_LOCATION "${${component}_LIBRARY}"
+                        INTERFACE_INCLUDE_DIRECTORIES "${SUITESPARSE_INCLUDE_DIR}")
+endforeach()
