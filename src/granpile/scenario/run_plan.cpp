@@ -18,10 +18,11 @@ constexpr double kStepsPerContact = 50.0;       // dt = t_c / 50
 constexpr double kGlobalDampingPerOmega = 1.5;  // measured best on the L = 100 piles
 constexpr double kRampPeriods = 0.5;            // ramp over half a period pi/omega_1
 constexpr long kMinKeRisingChecks = 50;         // the KE-rising abort's least window
-// Newton factorises supernodally from here on: Eigen's simplicial LDL^T was 1.2x faster at 52 934
-// unknowns (L = 400), CHOLMOD's supernodal LL^T 1.2x faster at 162 634 (L = 700) and 3x at
-// 332 334 (L = 1000), on the piles' final Hessians (docs/performance.md).
-constexpr std::size_t kSupernodalUnknowns = 100000;
+// Newton factorises supernodally from here on. Whole runs on one thread, the pile's own
+// iterations: at 7 534 unknowns (L = 150) Eigen's simplicial LDL^T took 0.11 s and CHOLMOD's
+// supernodal LL^T 0.14 s, at 29 700 (L = 300) 0.86 and 0.82 s; at 332 334 (L = 1000) the
+// supernodal factorisation is 4.6x faster (docs/performance.md).
+constexpr std::size_t kSupernodalUnknowns = 30000;
 constexpr double kLatticeModeFactor = 6.0;  // omega_max^2 <= 6 k_lin/m on the lattice
 
 class Checker {

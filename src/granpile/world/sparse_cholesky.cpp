@@ -20,14 +20,14 @@ struct SuiteSparseAmd {
   // `a`: the whole symmetric pattern, compressed (Eigen's SimplicialCholeskyBase::ordering).
   // Eigen wants the inverse permutation, new index to old: AMD's own output.
   template <class Matrix>
-  void operator()(const Matrix& a, Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int>&
-                                       inverse) const {
+  void operator()(const Matrix& a,
+                  Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int>& inverse) const {
     const int n = static_cast<int>(a.rows());
     inverse.resize(n);
     double control[AMD_CONTROL];
     amd_defaults(control);
-    const int status = amd_order(n, a.outerIndexPtr(), a.innerIndexPtr(),
-                                 inverse.indices().data(), control, nullptr);
+    const int status = amd_order(n, a.outerIndexPtr(), a.innerIndexPtr(), inverse.indices().data(),
+                                 control, nullptr);
     if (status == AMD_OUT_OF_MEMORY) throw std::bad_alloc();
   }
 };
@@ -48,6 +48,15 @@ SparseCholesky::SparseCholesky(CholeskyKind kind) : factors_(std::make_unique<Fa
   c.nmethods = 1;
   c.method[0].ordering = CHOLMOD_AMD;
   c.postorder = 1;
+  // Columns merged into larger supernodes than CHOLMOD's default (4, 16, 48 columns, at most 80,
+  // 10, 5 % added zeros) let BLAS work on bigger blocks: the factorisation took 0.118 s instead
+  // of 0.173 s on the L = 400 Hessian, 1.02 s instead of 1.35 s on the L = 1000 one.
+  c.nrelax[0] = 16;
+  c.nrelax[1] = 64;
+  c.nrelax[2] = 256;
+  c.zrelax[0] = 0.8;
+  c.zrelax[1] = 0.3;
+  c.zrelax[2] = 0.1;
   // A matrix that is not positive definite is an answer here, not an error to print.
   c.print = 0;
 }
