@@ -2,14 +2,18 @@
 //   gearStep/<law>/L               steps/s and particle-steps/s of the MD step, mid-relaxation
 //   timeToStatic/<law>_<method>/L  wall time from rest to a residual of 1e-6 (MD, FIRE) or 1e-10
 //                                 (Newton)
+//   factorise/<kind>/L             Newton's sparse Cholesky factorisation of the pile's Hessian
 
 #include <benchmark/benchmark.h>
 
 #include <string>
 #include <vector>
 
+#include "granpile/neighbor/verlet_list.hpp"
 #include "granpile/scenario/run_scenario.hpp"
 #include "granpile/scenario/scenario_parser.hpp"
+#include "granpile/world/pile_energy.hpp"
+#include "granpile/world/sparse_cholesky.hpp"
 
 namespace granpile {
 namespace {
@@ -48,6 +52,36 @@ void timeToStatic(benchmark::State& state, const std::string& law, const std::st
   }
   state.counters["steps"] = static_cast<double>(steps);
 }
+
+// The Hessian of the lattice with every touching pair closed at the stiffness of the linear law:
+// the pattern (and so the fill and the work) of every Newton iteration, and positive definite.
+void factorise(benchmark::State& state, CholeskyKind kind) {
+  const RunPlan plan = paperPlan("linear", state.range(0));
+  const ParticleStore& p = plan.world.particles;
+  const PileEnergy energy(p, plan.world.law, plan.world.gravity);
+  VerletList list(plan.settings.skin);
+  list.update(p);
+  HessianPattern h = energy.hessianPattern(list.pairs());
+  const Eigen::VectorXd u = Eigen::VectorXd::Zero(energy.dofs());
+  energy.hessian(u, list.pairs(), h, 1e-6 * plan.settings.skin, plan.derived.linearStiffness);
+  SparseCholesky f(kind);
+  f.analyse(h.lower);
+  for (auto _ : state) {
+    if (!f.factorise(h.lower)) state.SkipWithError("not positive definite");
+  }
+  state.counters["unknowns"] = static_cast<double>(energy.dofs());
+}
+
+BENCHMARK_CAPTURE(factorise, simplicial, CholeskyKind::Simplicial)
+    ->Arg(100)
+    ->Arg(400)
+    ->Arg(1000)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(factorise, supernodal, CholeskyKind::Supernodal)
+    ->Arg(100)
+    ->Arg(400)
+    ->Arg(1000)
+    ->Unit(benchmark::kMillisecond);
 
 BENCHMARK_CAPTURE(gearStep, linear, "linear")
     ->Arg(100)

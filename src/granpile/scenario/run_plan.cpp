@@ -18,11 +18,11 @@ constexpr double kStepsPerContact = 50.0;       // dt = t_c / 50
 constexpr double kGlobalDampingPerOmega = 1.5;  // measured best on the L = 100 piles
 constexpr double kRampPeriods = 0.5;            // ramp over half a period pi/omega_1
 constexpr long kMinKeRisingChecks = 50;         // the KE-rising abort's least window
-// Newton factorises supernodally from here on. Whole runs on one thread, the pile's own
-// iterations: at 7 534 unknowns (L = 150) Eigen's simplicial LDL^T took 0.11 s and CHOLMOD's
-// supernodal LL^T 0.14 s, at 29 700 (L = 300) 0.86 and 0.82 s; at 332 334 (L = 1000) the
-// supernodal factorisation is 4.6x faster (docs/performance.md).
-constexpr std::size_t kSupernodalUnknowns = 30000;
+// Newton factorises supernodally from here on. Whole runs on one thread (bench/static_sizes.sh,
+// docs/performance.md): at L = 100 (3 234 unknowns) Eigen's simplicial LDL^T took 0.033 s and
+// CHOLMOD's supernodal LL^T 0.044 s, at L = 200 (13 134) they tied, at L = 400 (52 934) the
+// supernodal one took 1.11 s against 1.74 s.
+constexpr std::size_t kSupernodalUnknowns = 10000;
 constexpr double kLatticeModeFactor = 6.0;  // omega_max^2 <= 6 k_lin/m on the lattice
 
 class Checker {

@@ -165,7 +165,7 @@ std::vector<ScenarioKey> makeKeys() {
        {},
        "\"auto\"",
        "\"newton\": the sparse Cholesky factorisation, \"simplicial\" (Eigen's LDL^T), "
-       "\"supernodal\" (CHOLMOD's LL^T) or \"auto\" (supernodal from 30 000 unknowns)",
+       "\"supernodal\" (CHOLMOD's LL^T) or \"auto\" (supernodal from 10 000 unknowns)",
        [](S& s, const V& v) { s.relax.factorisation = std::get<std::string>(v); }},
       {"relax.global_damping", KeyType::Number, "1/s", nonNegative(), "1.5 omega_1",
        "global viscous damping gamma: a = F/m - gamma v",

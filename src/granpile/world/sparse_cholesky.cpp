@@ -1,6 +1,7 @@
 #include "granpile/world/sparse_cholesky.hpp"
 
 #include <amd.h>
+#include <omp.h>
 
 #include <Eigen/CholmodSupport>
 #include <Eigen/SparseCholesky>
@@ -30,6 +31,22 @@ struct SuiteSparseAmd {
                                  control, nullptr);
     if (status == AMD_OUT_OF_MEMORY) throw std::bad_alloc();
   }
+};
+
+// CHOLMOD 3 runs loops of its supernodal factorisation on 4 OpenMP threads, a number compiled
+// into the library (CHOLMOD_OMP_NUM_THREADS): on two cores they wait for each other. With every
+// OpenMP region inactive while it runs, the L = 100 Hessian took 2.3 ms instead of 4.8 ms, the
+// L = 400 one 103 ms instead of 171 ms (docs/performance.md); a serial factorisation is also the
+// same whatever the thread count.
+class SerialOpenMp {
+ public:
+  SerialOpenMp() : levels_(omp_get_max_active_levels()) { omp_set_max_active_levels(0); }
+  ~SerialOpenMp() { omp_set_max_active_levels(levels_); }
+  SerialOpenMp(const SerialOpenMp&) = delete;
+  SerialOpenMp& operator=(const SerialOpenMp&) = delete;
+
+ private:
+  int levels_;
 };
 
 }  // namespace
@@ -69,6 +86,7 @@ void SparseCholesky::analyse(const SparseMatrix& lower) {
 
 bool SparseCholesky::factorise(const SparseMatrix& lower) {
   if (lower.rows() == 0) return false;
+  const SerialOpenMp serial;
   return std::visit(
       [&](auto& f) {
         f.factorize(lower);

@@ -107,7 +107,7 @@ TEST(ScenarioPlan, DerivesStiffnessFromTheDesignOverlap) {
   EXPECT_NEAR(plan.settings.dt, plan.derived.contactTime / 50.0, 1e-18);
 }
 
-TEST(ScenarioPlan, NewtonFactorisesSupernodallyFromThirtyThousandUnknowns) {
+TEST(ScenarioPlan, NewtonFactorisesSupernodallyFromTenThousandUnknowns) {
   const auto kindAt = [](int L, const std::string& factorisation) {
     const RunPlan plan = planRun(parseScenarioText(
         "", "x", {"pile.L=" + std::to_string(L), "relax.factorisation=" + factorisation}));
@@ -117,13 +117,13 @@ TEST(ScenarioPlan, NewtonFactorisesSupernodallyFromThirtyThousandUnknowns) {
     }
     return std::pair{unknowns, plan.settings.cholesky};
   };
-  const auto [below, smallKind] = kindAt(290, "\"auto\"");
-  EXPECT_LT(below, 30000u);
+  const auto [below, smallKind] = kindAt(160, "\"auto\"");
+  EXPECT_LT(below, 10000u);
   EXPECT_EQ(smallKind, CholeskyKind::Simplicial);
-  const auto [above, largeKind] = kindAt(310, "\"auto\"");
-  EXPECT_GE(above, 30000u);
+  const auto [above, largeKind] = kindAt(190, "\"auto\"");
+  EXPECT_GE(above, 10000u);
   EXPECT_EQ(largeKind, CholeskyKind::Supernodal);
-  EXPECT_EQ(kindAt(310, "\"simplicial\"").second, CholeskyKind::Simplicial);
+  EXPECT_EQ(kindAt(190, "\"simplicial\"").second, CholeskyKind::Simplicial);
   EXPECT_EQ(kindAt(40, "\"supernodal\"").second, CholeskyKind::Supernodal);
 }
 
