@@ -221,7 +221,7 @@ TEST_F(Restart, OneAndTwoThreadsGiveBitIdenticalOutputs) {
 }
 
 // Newton, from the smaller piles L = 31, 62 and 125: the same static state, bit for bit, with
-// either factorisation ("auto" takes the simplicial one at this size).
+// either factorisation ("auto" takes the supernodal one for L = 250, the simplicial one below).
 TEST_F(Restart, NewtonGivesBitIdenticalOutputsOnOneAndTwoThreads) {
   for (const char* factorisation : {"simplicial", "supernodal"}) {
     const std::string name = factorisation;
