@@ -6,6 +6,7 @@
 #include <Eigen/CholmodSupport>
 #include <Eigen/SparseCholesky>
 #include <new>
+#include <type_traits>
 #include <variant>
 #include <vector>
 
@@ -16,7 +17,7 @@ using SparseMatrix = Eigen::SparseMatrix<double>;
 
 // SuiteSparse's AMD as Eigen's ordering: the same fill as Eigen's own AMDOrdering, but Eigen's
 // forms A + A^T first, which made its analysis 7x slower (7.6 ms against 1.1 ms on the L = 100
-// Hessian, 92 against 17 ms at L = 400), and the analysis is redone with every neighbour list.
+// Hessian, 92 against 17 ms at L = 400).
 struct SuiteSparseAmd {
   // `a`: the whole symmetric pattern, compressed (Eigen's SimplicialCholeskyBase::ordering).
   // Eigen wants the inverse permutation, new index to old: AMD's own output.
@@ -35,9 +36,9 @@ struct SuiteSparseAmd {
 
 // CHOLMOD 3 runs loops of its supernodal factorisation on 4 OpenMP threads, a number compiled
 // into the library (CHOLMOD_OMP_NUM_THREADS): on two cores they wait for each other. With every
-// OpenMP region inactive while it runs, the L = 100 Hessian took 2.3 ms instead of 4.8 ms, the
-// L = 400 one 103 ms instead of 171 ms (docs/performance.md); a serial factorisation is also the
-// same whatever the thread count.
+// OpenMP region inactive while CHOLMOD runs, the L = 100 Hessian took 2.3 ms instead of 4.8 ms,
+// the L = 400 one 103 ms instead of 171 ms (docs/performance.md); a serial factorisation is also
+// the same whatever the thread count.
 class SerialOpenMp {
  public:
   SerialOpenMp() : levels_(omp_get_max_active_levels()) { omp_set_max_active_levels(0); }
@@ -81,6 +82,7 @@ SparseCholesky::SparseCholesky(CholeskyKind kind) : factors_(std::make_unique<Fa
 SparseCholesky::~SparseCholesky() = default;
 
 void SparseCholesky::analyse(const SparseMatrix& lower) {
+  const SerialOpenMp serial;
   std::visit([&](auto& f) { f.analyzePattern(lower); }, factors_->f);
 }
 
@@ -101,6 +103,7 @@ bool SparseCholesky::factorise(const SparseMatrix& lower) {
 }
 
 Eigen::VectorXd SparseCholesky::solve(const Eigen::VectorXd& b) const {
+  const SerialOpenMp serial;
   return std::visit([&](const auto& f) -> Eigen::VectorXd { return f.solve(b); }, factors_->f);
 }
 

@@ -6,7 +6,7 @@
 /// every pivot D > 0, Sylvester's inertia), and CHOLMOD's supernodal LL^T from SuiteSparse, which
 /// runs dense BLAS kernels on blocks of columns (positive definite when it runs to the last
 /// column). The supernodal one pays only for large factors: on the L = 1000 pile's Hessian it is
-/// 3x faster, on the L = 100 one 4x slower (docs/performance.md).
+/// 2.0x faster, on the L = 400 one 1.7x, on the L = 100 one 1.3x slower (docs/performance.md).
 
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
