@@ -3,6 +3,7 @@
 //   4 the run was aborted (numerical failure), 130/143 interrupted by SIGINT/SIGTERM.
 
 #include <fmt/format.h>
+#include <malloc.h>
 #include <omp.h>
 
 #include <CLI/CLI.hpp>
@@ -192,6 +193,13 @@ int reproduceCommand(const fs::path& out, const std::string& scenarioDir) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Newton's factorisations allocate and free work arrays of megabytes in every iteration. Above
+  // glibc's adaptive mmap threshold each one came back from the kernel as fresh pages, faulted in
+  // and zeroed again: 40 000 page faults in an L = 400 run. Kept in the heap (up to glibc's
+  // largest threshold, 32 MiB), 29 000, and the run's median went from 1.42 to 1.08 s at the same
+  // peak memory (docs/performance.md).
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
   CLI::App app{"granpile: static granular piles in 2D by discrete-element simulation"};
   app.require_subcommand(1);
   app.set_version_flag("--version", GRANPILE_VERSION);
