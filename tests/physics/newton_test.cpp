@@ -159,7 +159,11 @@ TEST_P(NewtonSaddle, LeavesASaddleForAMinimum) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Factorisations, NewtonSaddle,
-                         testing::Values(CholeskyKind::Simplicial, CholeskyKind::Supernodal));
+                         testing::Values(CholeskyKind::Simplicial, CholeskyKind::Supernodal),
+                         [](const testing::TestParamInfo<CholeskyKind>& kind) {
+                           return kind.param == CholeskyKind::Simplicial ? "simplicial"
+                                                                         : "supernodal";
+                         });
 
 }  // namespace
 }  // namespace granpile
