@@ -11,11 +11,11 @@ endif()
 if(GRANPILE_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
 endif()
-# SuiteSparse's CHOLMOD and AMD (Debian's libsuitesparse-dev) ship neither CMake packages nor
-# pkg-config files.
+# SuiteSparse's CHOLMOD, AMD and their common configuration (Debian's libsuitesparse-dev) ship
+# neither CMake packages nor pkg-config files.
 find_path(SUITESPARSE_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
-foreach(component CHOLMOD AMD)
-  string(TOLOWER ${component} name)
+foreach(component CHOLMOD AMD SuiteSparseConfig)
+  string(TOLOWER ${component} name)  # libcholmod, libamd, libsuitesparseconfig
   find_library(${component}_LIBRARY ${name} REQUIRED)
   add_library(SuiteSparse::${component} UNKNOWN IMPORTED)
   set_target_properties(SuiteSparse::${component} PROPERTIES
