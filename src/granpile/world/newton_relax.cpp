@@ -9,14 +9,15 @@
 // region of one Verlet skin keeps any grain from jumping through a neighbour.
 //
 // The linear solves reuse work near the solution, where H changes by the few contacts that opened
-// or closed: the last sparse LDL^T factorisation preconditions conjugate gradients on the new H,
+// or closed: the last sparse Cholesky factorisation (sparse_cholesky.hpp: simplicial LDL^T or
+// supernodal LL^T) preconditions conjugate gradients on the new H,
 // to a tolerance that tightens with the residual (an inexact Newton method). Earlier, or when
 // they fail to converge within a few iterations, H is factorised anew, with the smallest shift
 // mu M (M the masses) that makes it positive definite where a grain has lost its contacts or
 // compressed contacts have made it indefinite.
 //
-// At the end the factorisation of H itself must have all pivots D > 0 (Sylvester's inertia: a
-// positive definite H, a true minimum). Otherwise the state is a saddle: inverse iteration on
+// At the end H itself must factorise as positive definite (Sylvester's inertia: a true
+// minimum). Otherwise the state is a saddle: inverse iteration on
 // (H + sigma M)^-1 M finds the direction of most negative curvature, a line search along it
 // lowers Pi, and the minimisation starts again.
 
