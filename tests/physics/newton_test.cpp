@@ -4,7 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <map>
+#include <numbers>
 #include <set>
 #include <string>
 #include <utility>
@@ -32,27 +34,39 @@ TEST_P(NewtonLaw, GradientAndHessianMatchFiniteDifferencesOfTheEnergy) {
   list.build(p);
   const PileEnergy energy(p, md.plan.world.law, md.plan.world.gravity);
   Eigen::VectorXd u = Eigen::VectorXd::LinSpaced(energy.dofs(), -1.0, 1.0) * 2e-9;
-  const Eigen::VectorXd g = energy.gradient(u, list.pairs());
-  HessianPattern pattern = energy.hessianPattern(list.pairs());
-  energy.hessian(u, list.pairs(), pattern);
-  const Eigen::SparseMatrix<double> h = pattern.lower.selfadjointView<Eigen::Lower>();
   const double weight = p.mass.back() * md.plan.world.gravity;
   const double stiffness = md.plan.derived.linearStiffness;
   const double step = 1e-11;  // m, against overlaps of about 1e-7 m
-  for (Eigen::Index k = 0; k < energy.dofs(); ++k) {
-    Eigen::VectorXd plus = u, minus = u;
-    plus[k] += step;
-    minus[k] -= step;
-    const double fd =
-        (energy.energy(plus, list.pairs()) - energy.energy(minus, list.pairs())) / (2 * step);
-    EXPECT_NEAR(g[k], fd, 1e-5 * weight) << k;
-    const Eigen::VectorXd column =
-        (energy.gradient(plus, list.pairs()) - energy.gradient(minus, list.pairs())) / (2 * step);
-    for (Eigen::Index r = 0; r < energy.dofs(); ++r) {
-      EXPECT_NEAR(h.coeff(r, k), column[r], 1e-4 * stiffness) << r << "," << k;
+  // Exact, and with every open candidate pair held closed by a spring (HeldPairs) as Newton's
+  // first step from an estimate holds the contacts it expects.
+  const std::vector<char> none;
+  const std::vector<char> all(list.pairs().size(), 1);
+  for (const std::vector<char>* heldMask : {&none, &all}) {
+    const HeldPairs held{*heldMask, stiffness};
+    const Eigen::VectorXd g = energy.gradient(u, list.pairs(), held);
+    HessianPattern pattern = energy.hessianPattern(list.pairs());
+    energy.hessian(u, list.pairs(), pattern, held);
+    const Eigen::SparseMatrix<double> h = pattern.lower.selfadjointView<Eigen::Lower>();
+    for (Eigen::Index k = 0; k < energy.dofs(); ++k) {
+      Eigen::VectorXd plus = u, minus = u;
+      plus[k] += step;
+      minus[k] -= step;
+      const double fd =
+          (energy.energy(plus, list.pairs(), held) - energy.energy(minus, list.pairs(), held)) /
+          (2 * step);
+      EXPECT_NEAR(g[k], fd, 1e-5 * weight) << k;
+      const Eigen::VectorXd column =
+          (energy.gradient(plus, list.pairs(), held) - energy.gradient(minus, list.pairs(), held)) /
+          (2 * step);
+      for (Eigen::Index r = 0; r < energy.dofs(); ++r) {
+        EXPECT_NEAR(h.coeff(r, k), column[r], 1e-4 * stiffness) << r << "," << k;
+      }
     }
+    EXPECT_GT(h.nonZeros(), 4 * energy.dofs());  // contacts couple the grains
   }
-  EXPECT_GT(h.nonZeros(), 4 * energy.dofs());  // contacts couple the grains
+  // Held springs pull the open pairs together: the held energy is higher.
+  EXPECT_GT(energy.energy(u, list.pairs(), HeldPairs{all, stiffness}),
+            energy.energy(u, list.pairs()));
 }
 
 std::set<std::pair<std::uint32_t, std::uint32_t>> contactSet(const RunOutcome& o) {
@@ -164,6 +178,53 @@ INSTANTIATE_TEST_SUITE_P(Factorisations, NewtonSaddle,
                            return kind.param == CholeskyKind::Simplicial ? "simplicial"
                                                                          : "supernodal";
                          });
+
+// An estimate that left a gap where it expects a contact: a disk held just above the groove of
+// two fixed ones. With no contact closed its Hessian is zero (not positive definite), so the
+// first step holds the expected contacts closed and lands next to the static state, where
+// 2 k delta cos(theta) = m g with cos(theta) = z / (2 r - delta) and z^2 + r^2 = (2 r - delta)^2.
+TEST(NewtonHeld, ClosesTheGapsWhereAnEstimateExpectsContacts) {
+  const double r = 0.75e-3, m = 6.6e-6, k = 4.0, g = 9.81;
+  World world;
+  world.particles.add({-r, 0}, r, m, true, 0);
+  world.particles.add({r, 0}, r, m, true, 0);
+  world.particles.add({0, std::sqrt(3.0) * r + 1e-2 * r}, r, m, false, 1);
+  world.law = LinearLaw({k, 0.0});
+  world.gravity = g;
+  RelaxSettings settings;
+  settings.method = RelaxMethod::Newton;
+  settings.dt = std::numbers::pi / (50.0 * std::sqrt(2.0 * k / m));  // held stiffness = k
+  settings.residual = 1e-10;
+  settings.skin = 0.5 * r;
+  settings.maxSteps = 200;
+  settings.newtonFromLattice = false;
+  double delta = m * g / (std::sqrt(3.0) * k);
+  for (int n = 0; n < 20; ++n) {
+    delta = m * g / (2.0 * k * std::sqrt(1.0 - std::pow(r / (2.0 * r - delta), 2)));
+  }
+  const double height = std::sqrt(std::pow(2.0 * r - delta, 2) - r * r);
+  std::vector<double> afterFirstStep;
+  for (const bool expectContacts : {false, true}) {
+    if (expectContacts) settings.newtonClosedAtStart = {{0, 2}, {1, 2}};
+    Simulation sim(world, settings);
+    const RelaxResult result = sim.relax();
+    ASSERT_TRUE(result.converged()) << result.reason;
+    EXPECT_TRUE(result.minimumVerified);
+    const Vec2 x = sim.world().particles.position[2];
+    EXPECT_NEAR(x.x, 0.0, 1e-12 * r);
+    EXPECT_NEAR(x.z, height, 1e-9 * delta);
+    ASSERT_EQ(sim.contacts().size(), 2u);
+    ASSERT_GE(result.newtonResiduals.size(), 2u);
+    afterFirstStep.push_back(result.newtonResiduals[1]);
+    std::printf("%s: %ld Newton iterations, residual %.2e after the first\n",
+                expectContacts ? "holding the expected contacts" : "from the gap", result.last.step,
+                result.newtonResiduals[1]);
+  }
+  // Measured 0.47 from the gap, 8.9e-3 holding: the held step is linear in the displacement,
+  // which turns the contact normals by about (gap + delta) / r = 2.6 %.
+  EXPECT_LT(afterFirstStep[1], 2e-2);
+  EXPECT_LT(afterFirstStep[1], 0.05 * afterFirstStep[0]);
+}
 
 }  // namespace
 }  // namespace granpile

@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <chrono>
 #include <cmath>
+#include <span>
 #include <unordered_map>
 
 namespace granpile {
@@ -10,6 +11,10 @@ namespace {
 
 // A coarse pile's static residual is far below the interpolation's error: no tighter than this.
 constexpr double kCoarseResidual = 1e-6;
+// The largest design overlap of a coarse pile, in d0 (its own law's valid range ends at 0.1).
+constexpr double kMaxCoarseOverlap = 1e-2;
+// Lattice pairs of the same direction: |cos| of the angle between them above this.
+constexpr double kSameDirection = 0.99;
 // The fit's neighbourhood, in d0: the nearest lattice neighbours and the next ones.
 constexpr double kFitRadius = 1.5;
 
@@ -74,6 +79,42 @@ Vec2 interpolate(const CellGrid& grid, const std::vector<Vec2>& at, const std::v
   return {c(0, 0), c(0, 1)};
 }
 
+// The lattice neighbours of pile L (lattice `fine`) whose counterparts in the coarse pile are
+// closed: for each, the nearest coarse pair of the same direction (lattice `coarse`, candidate
+// `pairs`, `closed` per pair) to its midpoint read at 1/s.
+std::vector<IndexPair> closedCounterparts(const std::vector<Vec2>& fine, const ParticleStore& p,
+                                          const std::vector<Vec2>& coarse,
+                                          std::span<const IndexPair> pairs,
+                                          const std::vector<char>& closed, double s, double d0) {
+  std::vector<Vec2> middle(pairs.size());
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    middle[k] = 0.5 * (coarse[pairs[k].i] + coarse[pairs[k].j]);
+  }
+  const CellGrid coarseMiddles(middle, d0);
+  const CellGrid finePoints(fine, kFitRadius * d0);
+  std::vector<IndexPair> expected;
+  for (std::uint32_t i = 0; i < fine.size(); ++i) {
+    finePoints.near(fine[i], [&](std::size_t jj) {
+      const auto j = static_cast<std::uint32_t>(jj);
+      if (j <= i || (p.isFixed(i) && p.isFixed(j))) return;
+      const Vec2 along = (1.0 / length(fine[j] - fine[i])) * (fine[j] - fine[i]);
+      const Vec2 q = (0.5 / s) * (fine[i] + fine[j]);
+      double nearest = INFINITY;
+      bool counterpartClosed = false;
+      coarseMiddles.near(q, [&](std::size_t k) {
+        const Vec2 c = coarse[pairs[k].j] - coarse[pairs[k].i];
+        if (std::abs(dot(along, c)) < kSameDirection * length(c)) return;
+        if (lengthSquared(middle[k] - q) < nearest) {
+          nearest = lengthSquared(middle[k] - q);
+          counterpartClosed = closed[k] != 0;
+        }
+      });
+      if (counterpartClosed) expected.push_back({i, j});
+    });
+  }
+  return expected;
+}
+
 }  // namespace
 
 std::vector<CoarsePileSolve> startFromSmallerPile(RunPlan& plan, const CoarseCheck& onCheck) {
@@ -84,6 +125,15 @@ std::vector<CoarsePileSolve> startFromSmallerPile(RunPlan& plan, const CoarseChe
   }
   ScenarioSpec spec = plan.spec;
   spec.pile.bottomCount = coarseL;
+  // Which lattice contacts of a pile stay closed depends on the size through the ratio of the
+  // compressed contacts' sideways softening, f/r, to the stiffness of the pile's softest
+  // deformations, about k (d0/L)^2: on (design overlap / d0) L^2. The smaller pile keeps that
+  // number (s^2 times the overlap) where it can, so that its contacts open where those of pile L
+  // do (docs/performance.md: at L = 1000 the regions that stay open at L = 500 collapse).
+  const double s = static_cast<double>(plan.pile.bottomCount) / coarseL;
+  spec.contact.stiffness.reset();
+  spec.contact.maxOverlap =
+      std::min(kMaxCoarseOverlap, s * s * plan.derived.designOverlap / plan.pile.diameter);
   RunPlan coarse = planRun(spec);
   coarse.settings.residual = std::max(coarse.settings.residual, kCoarseResidual);
   const std::vector<Vec2> lattice = coarse.world.particles.position;  // before its own start
@@ -95,6 +145,7 @@ std::vector<CoarsePileSolve> startFromSmallerPile(RunPlan& plan, const CoarseChe
       sim.relax([&](const StateCheck& c) { return !onCheck || onCheck(coarseL, c); });
   CoarsePileSolve& solve = solves.emplace_back();
   solve.bottomCount = coarseL;
+  solve.maxOverlap = spec.contact.maxOverlap;
   solve.iterations = relaxed.last.step;
   solve.factorisations = relaxed.factorisations;
   solve.converged = relaxed.converged();
@@ -105,9 +156,20 @@ std::vector<CoarsePileSolve> startFromSmallerPile(RunPlan& plan, const CoarseChe
     }
     const double d0 = plan.pile.diameter;
     const CellGrid grid(lattice, kFitRadius * d0);
-    const double s = static_cast<double>(plan.pile.bottomCount) / coarseL;
     const double scale = s * plan.derived.designOverlap / coarse.derived.designOverlap;
     ParticleStore& p = plan.world.particles;
+    const std::span<const IndexPair> pairs = sim.neighbors().pairs();
+    const ParticleStore& solved = sim.world().particles;
+    std::vector<char> closed(pairs.size());
+    for (std::size_t k = 0; k < pairs.size(); ++k) {
+      const IndexPair q = pairs[k];
+      closed[k] = length(solved.position[q.j] - solved.position[q.i]) <
+                          solved.radius[q.i] + solved.radius[q.j]
+                      ? 1
+                      : 0;
+    }
+    plan.settings.newtonClosedAtStart =
+        closedCounterparts(p.position, p, lattice, pairs, closed, s, d0);
     for (std::size_t i = 0; i < p.size(); ++i) {
       if (p.isFixed(i)) continue;
       p.position[i] += scale * interpolate(grid, lattice, u, (1.0 / s) * p.position[i], d0);

@@ -27,6 +27,7 @@ inline constexpr int kSmallestCoarsePile = 25;
 /// One smaller pile solved for the start.
 struct CoarsePileSolve {
   int bottomCount = 0;      ///< its L
+  double maxOverlap = 0.0;  ///< its design overlap, in d0 (contact.max_overlap)
   long iterations = 0;      ///< Newton iterations
   long factorisations = 0;  ///< sparse factorisations
   bool converged = false;   ///< reached the residual (otherwise the lattice start stands)
@@ -38,8 +39,9 @@ struct CoarsePileSolve {
 using CoarseCheck = std::function<bool(int bottomCount, const StateCheck&)>;
 
 /// For a Newton disk pile with relax.coarse_start and L/2 >= kSmallestCoarsePile: moves
-/// plan.world's mobile particles to the estimate from pile L/2 and marks the start as near static
-/// (newtonFromLattice off). Returns the smaller piles solved, smallest first (empty when none was).
+/// plan.world's mobile particles to the estimate from pile L/2, marks the start as near static
+/// (newtonFromLattice off) and lists the contacts that pile L/2 predicts closed
+/// (newtonClosedAtStart). Returns the smaller piles solved, smallest first (empty when none was).
 std::vector<CoarsePileSolve> startFromSmallerPile(RunPlan& plan, const CoarseCheck& onCheck = {});
 
 }  // namespace granpile

@@ -43,6 +43,7 @@ nlohmann::json coarsePilesJson(const std::vector<CoarsePileSolve>& solves) {
   nlohmann::json list = nlohmann::json::array();
   for (const CoarsePileSolve& s : solves) {
     list.push_back({{"L", s.bottomCount},
+                    {"max_overlap", s.maxOverlap},
                     {"iterations", s.iterations},
                     {"factorisations", s.factorisations},
                     {"converged", s.converged},

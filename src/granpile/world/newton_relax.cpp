@@ -26,6 +26,7 @@
 #include <cmath>
 #include <deque>
 #include <numbers>
+#include <unordered_set>
 
 #include "granpile/world/pile_energy.hpp"
 #include "granpile/world/simulation.hpp"
@@ -181,12 +182,27 @@ RelaxResult Simulation::relaxByNewton(const CheckCallback& onCheck) {
   DirectionSolver solver(settings_.cholesky);
   HessianPattern h;
   long hPattern = -1;  // the neighbour-list build h was made for
-  const auto assemble = [&](const Eigen::VectorXd& x, double touchingGap) {
+  const auto assemble = [&](const Eigen::VectorXd& x, const HeldPairs& held) {
     if (hPattern != neighbors_.builds()) {
       h = energy->hessianPattern(neighbors_.pairs());
       hPattern = neighbors_.builds();
     }
-    energy->hessian(x, neighbors_.pairs(), h, touchingGap, touching);
+    energy->hessian(x, neighbors_.pairs(), h, held);
+  };
+  // The pairs the first step holds closed: from the untouched lattice the touching ones, from
+  // an estimate those it expects closed (RelaxSettings::newtonClosedAtStart).
+  const auto heldAtStart = [&](const Eigen::VectorXd& x) {
+    if (settings_.newtonFromLattice) {
+      return energy->pairsCloserThan(x, neighbors_.pairs(), kTouchingGap * settings_.skin);
+    }
+    std::unordered_set<std::uint64_t> expected;
+    const auto key = [](IndexPair q) { return (std::uint64_t{q.i} << 32) | q.j; };
+    for (const IndexPair q : settings_.newtonClosedAtStart) expected.insert(key(q));
+    std::vector<char> held(neighbors_.pairs().size(), 0);
+    for (std::size_t k = 0; k < held.size(); ++k) {
+      held[k] = expected.contains(key(neighbors_.pairs()[k])) ? 1 : 0;
+    }
+    return held;
   };
   Eigen::VectorXd x = Eigen::VectorXd::Zero(exact.dofs());  // displacements
   neighbors_.update(p);
@@ -215,11 +231,23 @@ RelaxResult Simulation::relaxByNewton(const CheckCallback& onCheck) {
       continue;
     }
     if (onCheck && !onCheck(check())) return finish(RelaxEnding::Stopped);
-    // The first step sees the touching lattice contacts as closed, with the stiffness dt was
-    // derived for, k = (m/2)(pi/(50 dt))^2: from the untouched lattice it is then the elastic
-    // lattice's response to gravity instead of a blind step.
-    const bool fromLattice = settings_.newtonFromLattice && result.newtonResiduals.size() == 1;
-    assemble(x, fromLattice ? kTouchingGap * settings_.skin : 0.0);
+    // The first step holds the contacts the start expects closed (heldAtStart) with the
+    // stiffness dt was derived for, k = (m/2)(pi/(50 dt))^2: from the untouched lattice it is
+    // then the elastic lattice's response to gravity instead of a blind step. An estimate is held
+    // only where its own contacts leave H indefinite: then it has opened regions that must close
+    // (at L = 1000, thousands of contacts: docs/performance.md), and otherwise the held pairs it
+    // predicts wrongly (about 1 %) would only cost an iteration.
+    bool holding = result.newtonResiduals.size() == 1 && residual >= settings_.residual &&
+                   (settings_.newtonFromLattice || !settings_.newtonClosedAtStart.empty());
+    bool factorisedExact = false;  // H's factorisation is current: CG on it converges at once
+    if (holding && !settings_.newtonFromLattice) {
+      assemble(x, {});
+      factorisedExact = solver.factorise(h.lower, hPattern);
+      holding = !factorisedExact;
+    }
+    const std::vector<char> heldMask = holding ? heldAtStart(x) : std::vector<char>{};
+    const HeldPairs held{heldMask, touching};
+    assemble(x, held);
     if (residual < settings_.residual) {
       if (solver.factorise(h.lower, hPattern)) {
         result.minimumVerified = true;
@@ -262,9 +290,10 @@ RelaxResult Simulation::relaxByNewton(const CheckCallback& onCheck) {
     // convergence stays quadratic. While contacts still open and close by the hundred, the last
     // factorisation is too far from H for conjugate gradients (at L = 400 they failed in every
     // iteration above a residual of 1e-2): those iterations factorise at once.
-    const Eigen::VectorXd d =
-        solver.direction(h.lower, hPattern, g, std::min(1e-2, 1e-2 * residual),
-                         residual < kCgResidual, mass, 1e-6 * baseShift);
+    const Eigen::VectorXd d = solver.direction(
+        h.lower, hPattern, holding ? energy->gradient(x, neighbors_.pairs(), held) : g,
+        std::min(1e-2, 1e-2 * residual), residual < kCgResidual || factorisedExact, mass,
+        1e-6 * baseShift);
     const double slope = g.dot(d);
     const double reference = *std::max_element(recent.begin(), recent.end());
     double t = std::min(1.0, settings_.skin / d.cwiseAbs().maxCoeff());
@@ -281,6 +310,10 @@ RelaxResult Simulation::relaxByNewton(const CheckCallback& onCheck) {
         pi = trial;
         accepted = true;
       }
+    }
+    if (!accepted && holding) {
+      moveTo(x);  // the held contacts misled the step: the next one is Newton's own
+      continue;
     }
     if (!accepted) {
       moveTo(x);

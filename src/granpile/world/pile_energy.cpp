@@ -42,11 +42,9 @@ void PileEnergy::place(const Eigen::VectorXd& u, ParticleStore& p) const {
   for (const std::size_t i : mobile_) p.position[i] = reference_[i] + displacement(u, i);
 }
 
-// fn for every overlap, and with zero force and energy and stiffness `touching` for every gap
-// below `touchingGap`.
-template <class Fn>
-void PileEnergy::forEachContact(const Eigen::VectorXd& u, std::span<const IndexPair> pairs, Fn&& fn,
-                                double touchingGap, double touching) const {
+template <class Fn, class OnGap>
+void PileEnergy::forEachPair(const Eigen::VectorXd& u, std::span<const IndexPair> pairs,
+                             const HeldPairs& held, Fn&& fn, OnGap&& onGap) const {
   std::visit(
       [&](const auto& l) {
         if constexpr (!std::is_same_v<std::decay_t<decltype(l)>, AreaLaw>) {
@@ -63,31 +61,36 @@ void PileEnergy::forEachContact(const Eigen::VectorXd& u, std::span<const IndexP
             const double delta = -((dot(lattice, lattice) - reach * reach) +
                                    (2.0 * dot(lattice, du) + dot(du, du))) /
                                  (reach + dist);
-            if (!(delta > 0.0)) {
-              if (delta > -touchingGap) fn(k, (1.0 / dist) * d, dist, 0.0, touching, 0.0);
-              continue;
+            if (delta > 0.0) {
+              const NormalForce f = l.evaluate(delta, 0.0);
+              fn(k, (1.0 / dist) * d, dist, f.magnitude, l.elasticStiffness(delta), f.energy);
+            } else if (!held.held.empty() && held.held[k] != 0) {
+              const double kh = held.stiffness;
+              fn(k, (1.0 / dist) * d, dist, kh * delta, kh, 0.5 * kh * delta * delta);
+            } else {
+              onGap(k, delta);
             }
-            const NormalForce f = l.evaluate(delta, 0.0);
-            fn(k, (1.0 / dist) * d, dist, f.magnitude, l.elasticStiffness(delta), f.energy);
           }
         }
       },
       law_);
 }
 
-double PileEnergy::energy(const Eigen::VectorXd& u, std::span<const IndexPair> pairs) const {
+double PileEnergy::energy(const Eigen::VectorXd& u, std::span<const IndexPair> pairs,
+                          const HeldPairs& held) const {
   double total = 0.0;
   for (std::size_t k = 0; k < mobile_.size(); ++k) {
     total += mass_[static_cast<Eigen::Index>(2 * k)] * gravity_ *
              u[static_cast<Eigen::Index>(2 * k + 1)];
   }
-  forEachContact(
-      u, pairs, [&](std::size_t, Vec2, double, double, double, double energy) { total += energy; });
+  forEachContact(u, pairs, held, [&](std::size_t, Vec2, double, double, double, double energy) {
+    total += energy;
+  });
   return total;
 }
 
-Eigen::VectorXd PileEnergy::gradient(const Eigen::VectorXd& u,
-                                     std::span<const IndexPair> pairs) const {
+Eigen::VectorXd PileEnergy::gradient(const Eigen::VectorXd& u, std::span<const IndexPair> pairs,
+                                     const HeldPairs& held) const {
   Eigen::VectorXd g = Eigen::VectorXd::Zero(dofs());
   for (Eigen::Index k = 1; k < dofs(); k += 2) g[k] = mass_[k] * gravity_;
   // d Pi/d x_j = U'(delta) d delta/d x_j = -f n; d Pi/d x_i = +f n.
@@ -96,7 +99,7 @@ Eigen::VectorXd PileEnergy::gradient(const Eigen::VectorXd& u,
     g[unknown_[i]] += v.x;
     g[unknown_[i] + 1] += v.z;
   };
-  forEachContact(u, pairs, [&](std::size_t k, Vec2 n, double, double f, double, double) {
+  forEachContact(u, pairs, held, [&](std::size_t k, Vec2 n, double, double f, double, double) {
     add(pairs[k].i, f * n);
     add(pairs[k].j, -f * n);
   });
@@ -143,7 +146,7 @@ HessianPattern PileEnergy::hessianPattern(std::span<const IndexPair> pairs) cons
 }
 
 void PileEnergy::hessian(const Eigen::VectorXd& u, std::span<const IndexPair> pairs,
-                         HessianPattern& h, double touchingGap, double touching) const {
+                         HessianPattern& h, const HeldPairs& held) const {
   if (h.pairSlot.size() != pairs.size()) {
     throw std::logic_error("PileEnergy::hessian: the pattern was built for other pairs");
   }
@@ -156,24 +159,32 @@ void PileEnergy::hessian(const Eigen::VectorXd& u, std::span<const IndexPair> pa
     value[s[1]] += zx;
     value[s[2]] += zz;
   };
-  forEachContact(
-      u, pairs,
-      [&](std::size_t k, Vec2 n, double dist, double f, double stiffness, double) {
-        // The block b = k n n^T - (f/r)(I - n n^T): on both diagonals, -b between the grains.
-        const double geometric = f / dist;
-        const double xx = stiffness * n.x * n.x - geometric * (1.0 - n.x * n.x);
-        const double xz = (stiffness + geometric) * n.x * n.z;
-        const double zz = stiffness * n.z * n.z - geometric * (1.0 - n.z * n.z);
-        addSelf(unknown_[pairs[k].i], xx, xz, zz);
-        addSelf(unknown_[pairs[k].j], xx, xz, zz);
-        const std::array<int, 4>& s = h.pairSlot[k];
-        if (s[0] < 0) return;
-        value[s[0]] -= xx;
-        value[s[1]] -= xz;
-        value[s[2]] -= xz;
-        value[s[3]] -= zz;
-      },
-      touchingGap, touching);
+  forEachContact(u, pairs, held,
+                 [&](std::size_t k, Vec2 n, double dist, double f, double stiffness, double) {
+                   // The block b = k n n^T - (f/r)(I - n n^T): on both diagonals, -b between the
+                   // grains.
+                   const double geometric = f / dist;
+                   const double xx = stiffness * n.x * n.x - geometric * (1.0 - n.x * n.x);
+                   const double xz = (stiffness + geometric) * n.x * n.z;
+                   const double zz = stiffness * n.z * n.z - geometric * (1.0 - n.z * n.z);
+                   addSelf(unknown_[pairs[k].i], xx, xz, zz);
+                   addSelf(unknown_[pairs[k].j], xx, xz, zz);
+                   const std::array<int, 4>& s = h.pairSlot[k];
+                   if (s[0] < 0) return;
+                   value[s[0]] -= xx;
+                   value[s[1]] -= xz;
+                   value[s[2]] -= xz;
+                   value[s[3]] -= zz;
+                 });
+}
+
+std::vector<char> PileEnergy::pairsCloserThan(const Eigen::VectorXd& u,
+                                              std::span<const IndexPair> pairs, double gap) const {
+  std::vector<char> closer(pairs.size(), 0);
+  forEachPair(
+      u, pairs, {}, [&](std::size_t k, Vec2, double, double, double, double) { closer[k] = 1; },
+      [&](std::size_t k, double delta) { closer[k] = delta > -gap; });
+  return closer;
 }
 
 }  // namespace granpile

@@ -41,6 +41,14 @@ struct HessianPattern {
   std::vector<std::array<int, 3>> selfSlot;  ///< mobile grain k: (0,0), (1,0), (1,1)
 };
 
+/// Pairs that a Newton step holds closed although they are open: each held pair whose overlap
+/// delta is not positive acts as a linear spring of `stiffness` at zero overlap (force
+/// stiffness * delta, which pulls a gap shut), so that the step sees the contacts a start expects.
+struct HeldPairs {
+  std::span<const char> held;  ///< per candidate pair, non-zero where held (empty: none)
+  double stiffness = 0.0;      ///< N/m
+};
+
 /// Pi, grad Pi and the Hessian of one disk system.
 class PileEnergy {
  public:
@@ -56,23 +64,33 @@ class PileEnergy {
 
   /// Pi at displacements u, over the listed candidate pairs, J (relative to Pi at u = 0 for
   /// gravity, so that small changes keep their digits).
-  double energy(const Eigen::VectorXd& u, std::span<const IndexPair> pairs) const;
-  /// grad Pi = minus the net forces on the mobile particles, N.
-  Eigen::VectorXd gradient(const Eigen::VectorXd& u, std::span<const IndexPair> pairs) const;
+  double energy(const Eigen::VectorXd& u, std::span<const IndexPair> pairs,
+                const HeldPairs& held = {}) const;
+  /// grad Pi = minus the net forces on the mobile particles, N (with `held`: of Pi plus the
+  /// held pairs' springs).
+  Eigen::VectorXd gradient(const Eigen::VectorXd& u, std::span<const IndexPair> pairs,
+                           const HeldPairs& held = {}) const;
   /// The Hessian's storage for one list of candidate pairs (see HessianPattern).
   HessianPattern hessianPattern(std::span<const IndexPair> pairs) const;
-  /// Writes the exact Hessian of Pi, N/m, into `h`, built by hessianPattern for these `pairs`.
-  /// With `touching` > 0, pairs whose gap is below `touchingGap` (touching lattice neighbours)
-  /// add `touching` n n^T as if closed: not the exact Hessian, but a first Newton step from an
-  /// untouched lattice that sees its contacts.
+  /// Writes the exact Hessian of Pi, N/m, into `h`, built by hessianPattern for these `pairs`
+  /// (with `held`: of Pi plus the held pairs' springs).
   void hessian(const Eigen::VectorXd& u, std::span<const IndexPair> pairs, HessianPattern& h,
-               double touchingGap = 0.0, double touching = 0.0) const;
+               const HeldPairs& held = {}) const;
+  /// Per pair: non-zero where the gap is below `gap` (overlapping pairs included).
+  std::vector<char> pairsCloserThan(const Eigen::VectorXd& u, std::span<const IndexPair> pairs,
+                                    double gap) const;
 
  private:
-  // fn(pair index, n, distance, elastic force, tangent stiffness, energy).
+  // fn(pair index, n, distance, elastic force, tangent stiffness, energy) for every overlap and
+  // every held pair; onGap(pair index, delta) for the others.
+  template <class Fn, class OnGap>
+  void forEachPair(const Eigen::VectorXd& u, std::span<const IndexPair> pairs,
+                   const HeldPairs& held, Fn&& fn, OnGap&& onGap) const;
   template <class Fn>
-  void forEachContact(const Eigen::VectorXd& u, std::span<const IndexPair> pairs, Fn&& fn,
-                      double touchingGap = 0.0, double touching = 0.0) const;
+  void forEachContact(const Eigen::VectorXd& u, std::span<const IndexPair> pairs,
+                      const HeldPairs& held, Fn&& fn) const {
+    forEachPair(u, pairs, held, fn, [](std::size_t, double) {});
+  }
   Vec2 displacement(const Eigen::VectorXd& u, std::size_t i) const;
 
   ContactLaw law_;

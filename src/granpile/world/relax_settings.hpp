@@ -1,5 +1,9 @@
 #pragma once
 
+#include <vector>
+
+#include "granpile/core/index_pair.hpp"
+
 namespace granpile {
 
 /// How a relaxation runs and when it stops; every value is resolved (no "auto" left).
@@ -31,6 +35,9 @@ struct RelaxSettings {
   /// Newton: the start is the untouched lattice, not an estimate of the static state, so the
   /// first step closes the touching contacts and a nonlinear law starts from the linear one.
   bool newtonFromLattice = true;
+  /// Newton from an estimate (newtonFromLattice off): the pairs it expects closed, which the
+  /// first step may hold closed (world/newton_relax.cpp; empty: none).
+  std::vector<IndexPair> newtonClosedAtStart;
   CholeskyKind cholesky = CholeskyKind::Simplicial;  ///< Newton's factorisation
 };
 

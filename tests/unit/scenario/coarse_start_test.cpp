@@ -1,13 +1,19 @@
 // Newton's start from a smaller pile: the static displacements of pile L/2, scaled by s = 2 and
-// read at x/2, estimate those of pile L to a few per cent.
+// read at x/2, estimate those of pile L to a few per cent, and its closed contacts predict
+// those of pile L.
 
 #include "granpile/scenario/coarse_start.hpp"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <set>
 #include <string>
+#include <utility>
 
+#include "granpile/contact/pair_forces.hpp"
 #include "granpile/scenario/scenario_parser.hpp"
 #include "granpile/world/simulation.hpp"
 
@@ -20,9 +26,29 @@ RunPlan newtonPlan(const std::string& law, int bottomCount) {
                                           "relax.method=\"newton\"", "relax.residual=1e-10"}));
 }
 
+// The contacts pile L/2 predicts closed against those of the static pile L: nearly all of them.
+void expectClosedContactsPredicted(const Simulation& exact, const std::vector<IndexPair>& predicted,
+                                   int bottomCount) {
+  std::set<std::pair<std::uint32_t, std::uint32_t>> closed;
+  for (const Contact& c :
+       closedContacts(exact.world().law, exact.neighbors().pairs(), exact.world().particles)) {
+    closed.emplace(c.i, c.j);
+  }
+  long hits = 0;
+  for (const IndexPair q : predicted) hits += closed.contains({q.i, q.j}) ? 1 : 0;
+  const double found = static_cast<double>(hits) / static_cast<double>(closed.size());
+  const double right = static_cast<double>(hits) / static_cast<double>(predicted.size());
+  std::printf("L = %d: %zu closed, %zu predicted: %.2f %% of them found, %.2f %% right\n",
+              bottomCount, closed.size(), predicted.size(), 100.0 * found, 100.0 * right);
+  // Measured 98.3-98.5 % found and 98.9-99.1 % right at L = 100, 99.3 % and 99.5-99.6 % at
+  // L = 200: the misses lie where the contact network of pile L differs from a scaled pile L/2.
+  EXPECT_GT(found, 0.97) << "L = " << bottomCount;
+  EXPECT_GT(right, 0.97) << "L = " << bottomCount;
+}
+
 class CoarseStart : public testing::TestWithParam<std::string> {};
 
-TEST_P(CoarseStart, EstimatesTheStaticDisplacementsFromThePileOfHalfTheSize) {
+TEST_P(CoarseStart, EstimatesTheStaticStateFromThePileOfHalfTheSize) {
   for (const int bottomCount : {100, 200}) {
     const RunPlan lattice = newtonPlan(GetParam(), bottomCount);
     RunPlan estimate = lattice;
@@ -30,8 +56,14 @@ TEST_P(CoarseStart, EstimatesTheStaticDisplacementsFromThePileOfHalfTheSize) {
     ASSERT_FALSE(solves.empty());
     EXPECT_EQ(solves.back().bottomCount, bottomCount / 2);
     EXPECT_FALSE(estimate.settings.newtonFromLattice);
+    // Each smaller pile keeps (design overlap / d0) L^2, up to an overlap of 1e-2 d0.
+    for (const CoarsePileSolve& c : solves) {
+      const double ratio = static_cast<double>(bottomCount) / c.bottomCount;
+      EXPECT_DOUBLE_EQ(c.maxOverlap, std::min(1e-2, 1e-4 * ratio * ratio)) << c.bottomCount;
+    }
     Simulation exact(lattice.world, lattice.settings);
     ASSERT_TRUE(exact.relax().converged());
+    expectClosedContactsPredicted(exact, estimate.settings.newtonClosedAtStart, bottomCount);
     const ParticleStore& p = lattice.world.particles;
     double largest = 0.0;
     double worst = 0.0;
