@@ -1,10 +1,11 @@
 #include "granpile/scenario/coarse_start.hpp"
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <span>
-#include <unordered_map>
+#include <vector>
 
 namespace granpile {
 namespace {
@@ -15,39 +16,60 @@ constexpr double kCoarseResidual = 1e-6;
 constexpr double kMaxCoarseOverlap = 1e-2;
 // Lattice pairs of the same direction: |cos| of the angle between them above this.
 constexpr double kSameDirection = 0.99;
+// Two squared distances within this many d0^2 are equal.
+constexpr double kTie = 1e-9;
 // The fit's neighbourhood, in d0: the nearest lattice neighbours and the next ones.
 constexpr double kFitRadius = 1.5;
 
-// The particles of a pile by square cells of side d0, for the neighbourhood of a point.
+// Points by square cells, for the neighbourhood of a point: a dense grid over the points'
+// bounding box, each cell's points contiguous (a counting sort).
 class CellGrid {
  public:
   // Cells as wide as `radius`: the points within it of q lie in q's cell or the 8 around it.
   CellGrid(const std::vector<Vec2>& points, double radius) : points_(points), cell_(radius) {
-    for (std::size_t i = 0; i < points.size(); ++i) cells_[key(cellOf(points[i]))].push_back(i);
+    if (points.empty()) return;
+    low_ = high_ = points[0];
+    for (const Vec2 q : points) {
+      low_ = {std::min(low_.x, q.x), std::min(low_.z, q.z)};
+      high_ = {std::max(high_.x, q.x), std::max(high_.z, q.z)};
+    }
+    columns_ = static_cast<long>((high_.x - low_.x) / cell_) + 1;
+    rows_ = static_cast<long>((high_.z - low_.z) / cell_) + 1;
+    first_.assign(static_cast<std::size_t>(columns_ * rows_ + 1), 0);
+    for (const Vec2 q : points) ++first_[static_cast<std::size_t>(cellOf(q) + 1)];
+    for (std::size_t c = 1; c < first_.size(); ++c) first_[c] += first_[c - 1];
+    order_.resize(points.size());
+    std::vector<std::size_t> next(first_.begin(), first_.end() - 1);
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      order_[next[static_cast<std::size_t>(cellOf(points[i]))]++] = i;
+    }
   }
   // fn(index) for every point within the radius of q.
   template <class Fn>
   void near(Vec2 q, Fn&& fn) const {
-    const auto [cx, cz] = cellOf(q);
-    for (long a = -1; a <= 1; ++a) {
-      for (long b = -1; b <= 1; ++b) {
-        const auto it = cells_.find(key({cx + a, cz + b}));
-        if (it == cells_.end()) continue;
-        for (const std::size_t i : it->second) {
-          if (length(points_[i] - q) <= cell_) fn(i);
+    const long cx = static_cast<long>(std::floor((q.x - low_.x) / cell_));
+    const long cz = static_cast<long>(std::floor((q.z - low_.z) / cell_));
+    for (long z = std::max(0L, cz - 1); z <= std::min(rows_ - 1, cz + 1); ++z) {
+      for (long x = std::max(0L, cx - 1); x <= std::min(columns_ - 1, cx + 1); ++x) {
+        const auto c = static_cast<std::size_t>(z * columns_ + x);
+        for (std::size_t k = first_[c]; k < first_[c + 1]; ++k) {
+          if (length(points_[order_[k]] - q) <= cell_) fn(order_[k]);
         }
       }
     }
   }
 
  private:
-  std::pair<long, long> cellOf(Vec2 q) const {
-    return {static_cast<long>(std::floor(q.x / cell_)), static_cast<long>(std::floor(q.z / cell_))};
+  long cellOf(Vec2 q) const {
+    return static_cast<long>((q.z - low_.z) / cell_) * columns_ +
+           static_cast<long>((q.x - low_.x) / cell_);
   }
-  static long long key(std::pair<long, long> c) { return c.first * 4000037LL + c.second; }
   const std::vector<Vec2>& points_;
   double cell_;
-  std::unordered_map<long long, std::vector<std::size_t>> cells_;
+  Vec2 low_{}, high_{};
+  long columns_ = 0, rows_ = 0;
+  std::vector<std::size_t> first_;  // cell c holds order_[first_[c]] to order_[first_[c + 1] - 1]
+  std::vector<std::size_t> order_;
 };
 
 // u at q from the displacements of the points around it: the weighted least-squares plane
@@ -99,14 +121,19 @@ std::vector<IndexPair> closedCounterparts(const std::vector<Vec2>& fine, const P
       if (j <= i || (p.isFixed(i) && p.isFixed(j))) return;
       const Vec2 along = (1.0 / length(fine[j] - fine[i])) * (fine[j] - fine[i]);
       const Vec2 q = (0.5 / s) * (fine[i] + fine[j]);
+      // The lattice puts some midpoints halfway between two counterparts: closed if one of the
+      // nearest is (of the two rules this one predicts as many closed contacts as there are).
       double nearest = INFINITY;
       bool counterpartClosed = false;
       coarseMiddles.near(q, [&](std::size_t k) {
         const Vec2 c = coarse[pairs[k].j] - coarse[pairs[k].i];
         if (std::abs(dot(along, c)) < kSameDirection * length(c)) return;
-        if (lengthSquared(middle[k] - q) < nearest) {
-          nearest = lengthSquared(middle[k] - q);
+        const double distance = lengthSquared(middle[k] - q);
+        if (distance < nearest - kTie * d0 * d0) {
+          nearest = distance;
           counterpartClosed = closed[k] != 0;
+        } else if (distance <= nearest + kTie * d0 * d0) {
+          counterpartClosed = counterpartClosed || closed[k] != 0;
         }
       });
       if (counterpartClosed) expected.push_back({i, j});

@@ -40,7 +40,7 @@ void expectClosedContactsPredicted(const Simulation& exact, const std::vector<In
   const double right = static_cast<double>(hits) / static_cast<double>(predicted.size());
   std::printf("L = %d: %zu closed, %zu predicted: %.2f %% of them found, %.2f %% right\n",
               bottomCount, closed.size(), predicted.size(), 100.0 * found, 100.0 * right);
-  // Measured 98.3-98.5 % found and 98.9-99.1 % right at L = 100, 99.3 % and 99.5-99.6 % at
+  // Measured 98.7-98.9 % found and 98.4-98.9 % right at L = 100, 99.5 % and 99.2-99.5 % at
   // L = 200: the misses lie where the contact network of pile L differs from a scaled pile L/2.
   EXPECT_GT(found, 0.97) << "L = " << bottomCount;
   EXPECT_GT(right, 0.97) << "L = " << bottomCount;
