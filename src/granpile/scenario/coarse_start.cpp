@@ -12,7 +12,8 @@ namespace {
 
 // A coarse pile's static residual is far below the interpolation's error: no tighter than this.
 constexpr double kCoarseResidual = 1e-6;
-// The largest design overlap of a coarse pile, in d0 (its own law's valid range ends at 0.1).
+// The largest design overlap of a coarse pile, in d0 (contact.max_overlap may go to 0.1; this
+// keeps the smallest piles' contacts nearly as linear as those of pile L).
 constexpr double kMaxCoarseOverlap = 1e-2;
 // Lattice pairs of the same direction: |cos| of the angle between them above this.
 constexpr double kSameDirection = 0.99;

@@ -1,17 +1,20 @@
 #pragma once
 /// Newton's start from the static state of a smaller pile of the same shape.
 ///
-/// With the derived stiffness (the same largest overlap at every size) the strain of the static
-/// pile is nearly a function of x/L alone, so the static displacements of pile L are close to
-/// u_L(x) = s u_{L/s}(x/s) with s = L/(L/2) (times the ratio of the design overlaps when the
-/// stiffness is given): within 4.5 % of the largest displacement at L = 100, 0.6 % at L = 200
+/// The strain of the static pile is nearly a function of x/L alone, so the static displacements
+/// of pile L are close to u_L(x) = s u_{L/s}(x/s) with s = L/(L/2), times the ratio of the two
+/// piles' design overlaps: within 4.5 % of the largest displacement at L = 100, 0.6 % at L = 200
 /// (tests/unit/scenario/coarse_start_test.cpp). The pile L/2 is solved first (from L/4, down to
 /// kSmallestCoarsePile), its displacements are scaled and interpolated onto pile L, and Newton
-/// starts there.
+/// starts there, knowing which contacts pile L/2 predicts closed.
+///
+/// Which contacts open depends on the size through (design overlap / d0) L^2 (docs/physics.md):
+/// each smaller pile takes s^2 times the design overlap of the pile above it, up to
+/// 1e-2 d0, so that its open regions are those of pile L.
 ///
 /// Newton's iterations are spent finding which contacts open and close; from this estimate
-/// fewer are needed (at L = 400: 7 instead of 13 for the linear law, 8 instead of 24 for Hertz),
-/// and the smaller piles cost 0.25 s of the 1.7 s (docs/performance.md).
+/// fewer are needed (at L = 400: 7 instead of 13 for the linear law, 8 instead of 24 for Hertz;
+/// at L = 1000 about 26 instead of a crawl of 50 or more; docs/performance.md).
 
 #include <functional>
 #include <vector>

@@ -16,6 +16,10 @@
 // mu M (M the masses) that makes it positive definite where a grain has lost its contacts or
 // compressed contacts have made it indefinite.
 //
+// The first step may hold pairs closed that are open (HeldPairs, pile_energy.hpp): from the
+// untouched lattice the touching ones, from an estimate the ones it expects closed where its own
+// Hessian is not positive definite (scenario/coarse_start.hpp).
+//
 // At the end H itself must factorise as positive definite (Sylvester's inertia: a true
 // minimum). Otherwise the state is a saddle: inverse iteration on
 // (H + sigma M)^-1 M finds the direction of most negative curvature, a line search along it
