@@ -214,6 +214,7 @@ TEST(NewtonHeld, ClosesTheGapsWhereAnEstimateExpectsContacts) {
     EXPECT_NEAR(x.x, 0.0, 1e-12 * r);
     EXPECT_NEAR(x.z, height, 1e-9 * delta);
     ASSERT_EQ(sim.contacts().size(), 2u);
+    EXPECT_EQ(result.heldAtStart, expectContacts);
     ASSERT_GE(result.newtonResiduals.size(), 2u);
     afterFirstStep.push_back(result.newtonResiduals[1]);
     std::printf("%s: %ld Newton iterations, residual %.2e after the first\n",

@@ -177,6 +177,7 @@ std::vector<CoarsePileSolve> startFromSmallerPile(RunPlan& plan, const CoarseChe
   solve.iterations = relaxed.last.step;
   solve.factorisations = relaxed.factorisations;
   solve.converged = relaxed.converged();
+  solve.heldAtStart = relaxed.heldAtStart;
   if (solve.converged) {
     std::vector<Vec2> u(lattice.size());
     for (std::size_t i = 0; i < u.size(); ++i) {

@@ -29,12 +29,13 @@ inline constexpr int kSmallestCoarsePile = 25;
 
 /// One smaller pile solved for the start.
 struct CoarsePileSolve {
-  int bottomCount = 0;      ///< its L
-  double maxOverlap = 0.0;  ///< its design overlap, in d0 (contact.max_overlap)
-  long iterations = 0;      ///< Newton iterations
-  long factorisations = 0;  ///< sparse factorisations
-  bool converged = false;   ///< reached the residual (otherwise the lattice start stands)
-  double seconds = 0.0;     ///< wall time of its own solve and interpolation
+  int bottomCount = 0;       ///< its L
+  double maxOverlap = 0.0;   ///< its design overlap, in d0 (contact.max_overlap)
+  long iterations = 0;       ///< Newton iterations
+  long factorisations = 0;   ///< sparse factorisations
+  bool converged = false;    ///< reached the residual (otherwise the lattice start stands)
+  bool heldAtStart = false;  ///< its first Newton step held contacts closed (RelaxResult)
+  double seconds = 0.0;      ///< wall time of its own solve and interpolation
 };
 
 /// Called after every Newton iteration of a smaller pile with its L; returning false stops that

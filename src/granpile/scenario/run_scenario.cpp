@@ -47,6 +47,7 @@ nlohmann::json coarsePilesJson(const std::vector<CoarsePileSolve>& solves) {
                     {"iterations", s.iterations},
                     {"factorisations", s.factorisations},
                     {"converged", s.converged},
+                    {"held_at_start", s.heldAtStart},
                     {"seconds", s.seconds}});
   }
   return list;
@@ -130,6 +131,7 @@ nlohmann::json summaryJson(const RunOutcome& o) {
        plan.settings.method == RelaxMethod::Newton
            ? nlohmann::json{{"iterations", o.relax.last.step},
                             {"minimum_verified", o.relax.minimumVerified},
+                            {"held_at_start", o.relax.heldAtStart},
                             {"negative_curvature_escapes", o.relax.negativeCurvatureEscapes},
                             {"residual_from_positions", o.relax.residualFromPositions},
                             {"factorisation", plan.settings.cholesky == CholeskyKind::Supernodal

@@ -249,6 +249,7 @@ RelaxResult Simulation::relaxByNewton(const CheckCallback& onCheck) {
       factorisedExact = solver.factorise(h.lower, hPattern);
       holding = !factorisedExact;
     }
+    result.heldAtStart = result.heldAtStart || holding;
     const std::vector<char> heldMask = holding ? heldAtStart(x) : std::vector<char>{};
     const HeldPairs held{heldMask, touching};
     assemble(x, held);

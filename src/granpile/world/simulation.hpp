@@ -50,9 +50,12 @@ struct RelaxResult {
   std::vector<double> newtonResiduals;  ///< Newton: max |F_i|/(m_i g) at each iteration
   long negativeCurvatureEscapes = 0;    ///< Newton: saddles left along a negative curvature
   bool minimumVerified = false;         ///< Newton: the Hessian is positive definite at the end
-  double residualFromPositions = 0.0;   ///< Newton: the residual recomputed from the positions
-  long factorisations = 0;              ///< Newton: sparse LDL^T factorisations done
-  long cgIterations = 0;                ///< Newton: conjugate-gradient iterations done
+  /// Newton: the first step held contacts closed (newton_relax.cpp): the touching ones of a
+  /// lattice start, or those an estimate expects where its Hessian was not positive definite.
+  bool heldAtStart = false;
+  double residualFromPositions = 0.0;  ///< Newton: the residual recomputed from the positions
+  long factorisations = 0;             ///< Newton: sparse LDL^T factorisations done
+  long cgIterations = 0;               ///< Newton: conjugate-gradient iterations done
   RelaxEnding ending = RelaxEnding::StepLimit;  ///< why it ended
   std::string reason;                           ///< for Aborted: what went wrong, step and particle
   bool converged() const { return ending == RelaxEnding::Static; }  ///< reached static state

@@ -56,6 +56,11 @@ TEST_P(CoarseStart, EstimatesTheStaticStateFromThePileOfHalfTheSize) {
     ASSERT_FALSE(solves.empty());
     EXPECT_EQ(solves.back().bottomCount, bottomCount / 2);
     EXPECT_FALSE(estimate.settings.newtonFromLattice);
+    // The smallest pile starts from the lattice, whose first step holds the touching pairs;
+    // at these sizes every estimate's Hessian is positive definite, and nothing is held.
+    for (const CoarsePileSolve& c : solves) {
+      EXPECT_EQ(c.heldAtStart, c.bottomCount == solves.front().bottomCount) << c.bottomCount;
+    }
     // Each smaller pile keeps (design overlap / d0) L^2, up to an overlap of 1e-2 d0.
     for (const CoarsePileSolve& c : solves) {
       const double ratio = static_cast<double>(bottomCount) / c.bottomCount;
