@@ -14,7 +14,7 @@
 ///
 /// Newton's iterations are spent finding which contacts open and close; from this estimate
 /// fewer are needed (at L = 400: 7 instead of 13 for the linear law, 8 instead of 24 for Hertz;
-/// at L = 1000 about 26 instead of a crawl of 50 or more; docs/performance.md).
+/// at L = 1000 18-25 instead of a crawl of 52-57; docs/performance.md).
 
 #include <functional>
 #include <vector>
