@@ -4,7 +4,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <set>
 #include <span>
+#include <utility>
 #include <vector>
 
 namespace granpile {
@@ -29,13 +31,14 @@ class CellGrid {
   // Cells as wide as `radius`: the points within it of q lie in q's cell or the 8 around it.
   CellGrid(const std::vector<Vec2>& points, double radius) : points_(points), cell_(radius) {
     if (points.empty()) return;
-    low_ = high_ = points[0];
+    low_ = points[0];
+    Vec2 high = points[0];
     for (const Vec2 q : points) {
       low_ = {std::min(low_.x, q.x), std::min(low_.z, q.z)};
-      high_ = {std::max(high_.x, q.x), std::max(high_.z, q.z)};
+      high = {std::max(high.x, q.x), std::max(high.z, q.z)};
     }
-    columns_ = static_cast<long>((high_.x - low_.x) / cell_) + 1;
-    rows_ = static_cast<long>((high_.z - low_.z) / cell_) + 1;
+    columns_ = static_cast<long>((high.x - low_.x) / cell_) + 1;
+    rows_ = static_cast<long>((high.z - low_.z) / cell_) + 1;
     first_.assign(static_cast<std::size_t>(columns_ * rows_ + 1), 0);
     for (const Vec2 q : points) ++first_[static_cast<std::size_t>(cellOf(q) + 1)];
     for (std::size_t c = 1; c < first_.size(); ++c) first_[c] += first_[c - 1];
@@ -67,7 +70,7 @@ class CellGrid {
   }
   const std::vector<Vec2>& points_;
   double cell_;
-  Vec2 low_{}, high_{};
+  Vec2 low_{};
   long columns_ = 0, rows_ = 0;
   std::vector<std::size_t> first_;  // cell c holds order_[first_[c]] to order_[first_[c + 1] - 1]
   std::vector<std::size_t> order_;
@@ -188,14 +191,11 @@ std::vector<CoarsePileSolve> startFromSmallerPile(RunPlan& plan, const CoarseChe
     const double scale = s * plan.derived.designOverlap / coarse.derived.designOverlap;
     ParticleStore& p = plan.world.particles;
     const std::span<const IndexPair> pairs = sim.neighbors().pairs();
-    const ParticleStore& solved = sim.world().particles;
+    std::set<std::pair<std::uint32_t, std::uint32_t>> contacts;
+    for (const Contact& c : sim.contacts()) contacts.emplace(c.i, c.j);
     std::vector<char> closed(pairs.size());
     for (std::size_t k = 0; k < pairs.size(); ++k) {
-      const IndexPair q = pairs[k];
-      closed[k] = length(solved.position[q.j] - solved.position[q.i]) <
-                          solved.radius[q.i] + solved.radius[q.j]
-                      ? 1
-                      : 0;
+      closed[k] = contacts.contains({pairs[k].i, pairs[k].j}) ? 1 : 0;
     }
     plan.settings.newtonClosedAtStart =
         closedCounterparts(p.position, p, lattice, pairs, closed, s, d0);

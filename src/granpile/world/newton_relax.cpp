@@ -195,7 +195,7 @@ RelaxResult Simulation::relaxByNewton(const CheckCallback& onCheck) {
   };
   // The pairs the first step holds closed: from the untouched lattice the touching ones, from
   // an estimate those it expects closed (RelaxSettings::newtonClosedAtStart).
-  const auto heldAtStart = [&](const Eigen::VectorXd& x) {
+  const auto pairsToHold = [&](const Eigen::VectorXd& x) {
     if (settings_.newtonFromLattice) {
       return energy->pairsCloserThan(x, neighbors_.pairs(), kTouchingGap * settings_.skin);
     }
@@ -235,7 +235,7 @@ RelaxResult Simulation::relaxByNewton(const CheckCallback& onCheck) {
       continue;
     }
     if (onCheck && !onCheck(check())) return finish(RelaxEnding::Stopped);
-    // The first step holds the contacts the start expects closed (heldAtStart) with the
+    // The first step holds the contacts the start expects closed (pairsToHold) with the
     // stiffness dt was derived for, k = (m/2)(pi/(50 dt))^2: from the untouched lattice it is
     // then the elastic lattice's response to gravity instead of a blind step. An estimate is held
     // only where its own contacts leave H indefinite: then it has opened regions that must close
@@ -244,15 +244,15 @@ RelaxResult Simulation::relaxByNewton(const CheckCallback& onCheck) {
     bool holding = result.newtonResiduals.size() == 1 && residual >= settings_.residual &&
                    (settings_.newtonFromLattice || !settings_.newtonClosedAtStart.empty());
     bool factorisedExact = false;  // H's factorisation is current: CG on it converges at once
+    assemble(x, {});
     if (holding && !settings_.newtonFromLattice) {
-      assemble(x, {});
       factorisedExact = solver.factorise(h.lower, hPattern);
       holding = !factorisedExact;
     }
     result.heldAtStart = result.heldAtStart || holding;
-    const std::vector<char> heldMask = holding ? heldAtStart(x) : std::vector<char>{};
+    const std::vector<char> heldMask = holding ? pairsToHold(x) : std::vector<char>{};
     const HeldPairs held{heldMask, touching};
-    assemble(x, held);
+    if (holding) assemble(x, held);
     if (residual < settings_.residual) {
       if (solver.factorise(h.lower, hPattern)) {
         result.minimumVerified = true;
