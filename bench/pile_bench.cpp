@@ -63,7 +63,9 @@ void factorise(benchmark::State& state, CholeskyKind kind) {
   list.update(p);
   HessianPattern h = energy.hessianPattern(list.pairs());
   const Eigen::VectorXd u = Eigen::VectorXd::Zero(energy.dofs());
-  energy.hessian(u, list.pairs(), h, 1e-6 * plan.settings.skin, plan.derived.linearStiffness);
+  const std::vector<char> touching =
+      energy.pairsCloserThan(u, list.pairs(), 1e-6 * plan.settings.skin);
+  energy.hessian(u, list.pairs(), h, {touching, plan.derived.linearStiffness});
   SparseCholesky f(kind);
   f.analyse(h.lower);
   for (auto _ : state) {

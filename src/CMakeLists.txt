@@ -9,6 +9,7 @@ add_library(granpile_core STATIC
   granpile/world/pile_energy.cpp
   granpile/world/newton_relax.cpp
   granpile/world/sparse_cholesky.cpp
+  granpile/world/blas_kernels.cpp
   granpile/scenario/pile_builder.cpp
   granpile/scenario/scenario_schema.cpp
   granpile/scenario/scenario_parser.cpp

@@ -15,6 +15,8 @@
 #include <variant>
 #include <vector>
 
+#include "granpile/world/blas_kernels.hpp"
+
 namespace granpile {
 namespace {
 
@@ -88,6 +90,7 @@ struct SparseCholesky::Factors {
 
 SparseCholesky::SparseCholesky(CholeskyKind kind) : factors_(std::make_unique<Factors>()) {
   if (kind == CholeskyKind::Simplicial) return;
+  selectBlasKernels();
   SuiteSparse_config.malloc_func = hugePageMalloc;  // free() and realloc() take these blocks too
   SuiteSparse_config.calloc_func = hugePageCalloc;
   cholmod_common& c = factors_->f.emplace<Supernodal>().cholmod();

@@ -1,5 +1,6 @@
 // Both factorisations behind Newton's directions solve a positive definite system as a dense
-// Cholesky does, and both call a matrix with one negative eigenvalue what it is.
+// Cholesky does, and both call a matrix with one negative eigenvalue what it is. The supernodal
+// one runs the BLAS kernels this CPU supports, and they give a dense Cholesky's answer.
 
 #include "granpile/world/sparse_cholesky.hpp"
 
@@ -7,8 +8,12 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <cstdlib>
 #include <numbers>
+#include <string>
 #include <vector>
+
+#include "granpile/world/blas_kernels.hpp"
 
 namespace granpile {
 namespace {
@@ -43,6 +48,28 @@ TEST(SparseCholesky, SolvesLikeADenseCholeskyAndSeesANegativeEigenvalue) {
     EXPECT_TRUE(f.factorise(definite));  // the same analysis serves again
     EXPECT_LT((f.solve(b) - expected).norm(), 1e-12 * expected.norm());
   }
+}
+
+// A dense block is one supernode, factorised by BLAS and LAPACK kernels (dpotrf, dtrsm, dsyrk,
+// dgemm) alone.
+TEST(SparseCholesky, RunsTheBlasKernelsOfThisCpuAndTheyFactoriseADenseBlock) {
+  SparseCholesky f(CholeskyKind::Supernodal);
+  const std::string kernels = selectBlasKernels();
+  __builtin_cpu_init();
+  // (unless the user chose them: OpenBLAS's own OPENBLAS_CORETYPE is kept)
+  if (!kernels.empty() && __builtin_cpu_supports("avx2") && !std::getenv("OPENBLAS_CORETYPE")) {
+    EXPECT_NE(kernels, "Prescott");
+  }
+  const int n = 600;
+  const Eigen::MatrixXd r = Eigen::MatrixXd::Random(n, n);
+  const Eigen::MatrixXd dense = r * r.transpose() + n * Eigen::MatrixXd::Identity(n, n);
+  const Eigen::SparseMatrix<double> lower =
+      Eigen::MatrixXd(dense.triangularView<Eigen::Lower>()).sparseView();
+  const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(n, -1.0, 3.0);
+  f.analyse(lower);
+  ASSERT_TRUE(f.factorise(lower));
+  const Eigen::VectorXd expected = dense.llt().solve(b);
+  EXPECT_LT((f.solve(b) - expected).norm(), 1e-12 * expected.norm());
 }
 
 }  // namespace
