@@ -9,7 +9,8 @@ add_library(granpile_core STATIC
   granpile/world/pile_energy.cpp
   granpile/world/newton_relax.cpp
   granpile/world/sparse_cholesky.cpp
-  granpile/world/blas_kernels.cpp
+  granpile/world/supernodal_halves.cpp
+  granpile/world/blas_setup.cpp
   granpile/scenario/pile_builder.cpp
   granpile/scenario/scenario_schema.cpp
   granpile/scenario/scenario_parser.cpp

@@ -5,7 +5,6 @@
 #include <omp.h>
 #include <sys/mman.h>
 
-#include <Eigen/CholmodSupport>
 #include <Eigen/SparseCholesky>
 #include <cstdint>
 #include <cstdlib>
@@ -15,7 +14,8 @@
 #include <variant>
 #include <vector>
 
-#include "granpile/world/blas_kernels.hpp"
+#include "granpile/world/blas_setup.hpp"
+#include "granpile/world/supernodal_halves.hpp"
 
 namespace granpile {
 namespace {
@@ -82,56 +82,38 @@ void* hugePageCalloc(std::size_t count, std::size_t size) {
 }  // namespace
 
 using Simplicial = Eigen::SimplicialLDLT<SparseMatrix, Eigen::Lower, SuiteSparseAmd>;
-using Supernodal = Eigen::CholmodSupernodalLLT<SparseMatrix, Eigen::Lower>;
 
 struct SparseCholesky::Factors {
-  std::variant<Simplicial, Supernodal> f;
+  std::variant<Simplicial, SupernodalHalves> f;
 };
 
 SparseCholesky::SparseCholesky(CholeskyKind kind) : factors_(std::make_unique<Factors>()) {
   if (kind == CholeskyKind::Simplicial) return;
-  selectBlasKernels();
+  setUpBlas();
   SuiteSparse_config.malloc_func = hugePageMalloc;  // free() and realloc() take these blocks too
   SuiteSparse_config.calloc_func = hugePageCalloc;
-  cholmod_common& c = factors_->f.emplace<Supernodal>().cholmod();
-  // AMD alone: on the L = 1000 Hessian METIS gave the same factor time and a 6x slower analysis.
-  c.nmethods = 1;
-  c.method[0].ordering = CHOLMOD_AMD;
-  c.postorder = 1;
-  // Columns merged into larger supernodes than CHOLMOD's default (4, 16, 48 columns, at most 80,
-  // 10, 5 % added zeros) let BLAS work on bigger blocks: the factorisation took 0.118 s instead
-  // of 0.173 s on the L = 400 Hessian, 1.02 s instead of 1.35 s on the L = 1000 one.
-  c.nrelax[0] = 16;
-  c.nrelax[1] = 64;
-  c.nrelax[2] = 256;
-  c.zrelax[0] = 0.8;
-  c.zrelax[1] = 0.3;
-  c.zrelax[2] = 0.1;
-  // A matrix that is not positive definite is an answer here, not an error to print.
-  c.print = 0;
+  factors_->f.emplace<SupernodalHalves>();
 }
 
 SparseCholesky::~SparseCholesky() = default;
 
 void SparseCholesky::analyse(const SparseMatrix& lower) {
   const SerialOpenMp serial;
-  std::visit([&](auto& f) { f.analyzePattern(lower); }, factors_->f);
+  if (auto* f = std::get_if<Simplicial>(&factors_->f)) {
+    f->analyzePattern(lower);
+  } else {
+    std::get<SupernodalHalves>(factors_->f).analyse(lower);
+  }
 }
 
 bool SparseCholesky::factorise(const SparseMatrix& lower) {
   if (lower.rows() == 0) return false;
   const SerialOpenMp serial;
-  return std::visit(
-      [&](auto& f) {
-        f.factorize(lower);
-        if (f.info() != Eigen::Success) return false;
-        if constexpr (std::is_same_v<std::decay_t<decltype(f)>, Simplicial>) {
-          return f.vectorD().minCoeff() > 0.0;
-        } else {
-          return true;  // LL^T stops at the first pivot that is not positive
-        }
-      },
-      factors_->f);
+  if (auto* f = std::get_if<Simplicial>(&factors_->f)) {
+    f->factorize(lower);
+    return f->info() == Eigen::Success && f->vectorD().minCoeff() > 0.0;
+  }
+  return std::get<SupernodalHalves>(factors_->f).factorise(lower);
 }
 
 Eigen::VectorXd SparseCholesky::solve(const Eigen::VectorXd& b) const {

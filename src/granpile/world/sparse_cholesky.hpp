@@ -5,8 +5,9 @@
 /// Two kinds, the same answers to round-off: Eigen's simplicial LDL^T (positive definite when
 /// every pivot D > 0, Sylvester's inertia), and CHOLMOD's supernodal LL^T from SuiteSparse, which
 /// runs dense BLAS kernels on blocks of columns (positive definite when it runs to the last
-/// column). The supernodal one pays only for large factors: on the L = 1000 pile's Hessian it is
-/// 2.0x faster, on the L = 400 one 1.7x, on the L = 100 one 1.3x slower (docs/performance.md).
+/// column), from 20 000 unknowns on two halves at once (supernodal_halves.hpp). The supernodal
+/// one pays only for large factors: on the L = 1000 pile's Hessian it is 2x faster, on the
+/// L = 100 one 1.3-1.6x slower (docs/performance.md).
 
 #include <Eigen/Core>
 #include <Eigen/SparseCore>

@@ -5,6 +5,7 @@
 #include "granpile/world/sparse_cholesky.hpp"
 
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <Eigen/Dense>
 #include <cmath>
@@ -13,7 +14,8 @@
 #include <string>
 #include <vector>
 
-#include "granpile/world/blas_kernels.hpp"
+#include "granpile/world/blas_setup.hpp"
+#include "granpile/world/supernodal_halves.hpp"
 
 namespace granpile {
 namespace {
@@ -54,7 +56,7 @@ TEST(SparseCholesky, SolvesLikeADenseCholeskyAndSeesANegativeEigenvalue) {
 // dgemm) alone.
 TEST(SparseCholesky, RunsTheBlasKernelsOfThisCpuAndTheyFactoriseADenseBlock) {
   SparseCholesky f(CholeskyKind::Supernodal);
-  const std::string kernels = selectBlasKernels();
+  const std::string kernels = setUpBlas().kernels;
   __builtin_cpu_init();
   // (unless the user chose them: OpenBLAS's own OPENBLAS_CORETYPE is kept)
   if (!kernels.empty() && __builtin_cpu_supports("avx2") && !std::getenv("OPENBLAS_CORETYPE")) {
@@ -70,6 +72,52 @@ TEST(SparseCholesky, RunsTheBlasKernelsOfThisCpuAndTheyFactoriseADenseBlock) {
   ASSERT_TRUE(f.factorise(lower));
   const Eigen::VectorXd expected = dense.llt().solve(b);
   EXPECT_LT((f.solve(b) - expected).norm(), 1e-12 * expected.norm());
+}
+
+// The lower triangle of the 5-point Laplacian on an m x m grid plus shift I: eigenvalues
+// 4 - 2 cos(k pi / (m + 1)) - 2 cos(l pi / (m + 1)) + shift.
+Eigen::SparseMatrix<double> gridLaplacian(int m, double shift) {
+  std::vector<Eigen::Triplet<double>> t;
+  for (int i = 0; i < m * m; ++i) {
+    t.emplace_back(i, i, 4.0 + shift);
+    if (i % m + 1 < m) t.emplace_back(i + 1, i, -1.0);
+    if (i + m < m * m) t.emplace_back(i + m, i, -1.0);
+  }
+  Eigen::SparseMatrix<double> a(m * m, m * m);
+  a.setFromTriplets(t.begin(), t.end());
+  return a;
+}
+
+// Above SupernodalHalves::kSplitUnknowns the supernodal factorisation is split by a separator:
+// it solves as the simplicial one does, on one thread and two alike to the last bit, and still
+// sees a single negative eigenvalue.
+TEST(SparseCholesky, SplitByASeparatorSolvesAlikeOnOneAndTwoThreads) {
+  const int m = 250;  // 62 500 unknowns
+  ASSERT_GE(m * m, SupernodalHalves::kSplitUnknowns);
+  const double lowest = 4.0 - 4.0 * std::cos(std::numbers::pi / (m + 1));
+  const Eigen::SparseMatrix<double> definite = gridLaplacian(m, 1e-3);
+  const Eigen::SparseMatrix<double> indefinite = gridLaplacian(m, -1.5 * lowest);
+  const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(m * m, -1.0, 3.0);
+  SparseCholesky simplicial(CholeskyKind::Simplicial);
+  simplicial.analyse(definite);
+  ASSERT_TRUE(simplicial.factorise(definite));
+  const Eigen::VectorXd expected = simplicial.solve(b);
+  std::vector<Eigen::VectorXd> solutions;
+  for (const int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    SparseCholesky f(CholeskyKind::Supernodal);
+    f.analyse(definite);
+    ASSERT_TRUE(f.factorise(definite));
+    solutions.push_back(f.solve(b));
+    EXPECT_LT((solutions.back() - expected).norm(), 1e-10 * expected.norm());
+    EXPECT_FALSE(f.factorise(indefinite));
+  }
+  omp_set_num_threads(omp_get_num_procs());
+  EXPECT_EQ(solutions[0], solutions[1]);
+  SupernodalHalves halves;
+  halves.analyse(definite);
+  EXPECT_GT(halves.separatorSize(), 0);
+  EXPECT_LT(halves.separatorSize(), 4 * m);
 }
 
 }  // namespace

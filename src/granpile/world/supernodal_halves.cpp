@@ -1,0 +1,298 @@
+#include "granpile/world/supernodal_halves.hpp"
+
+#include <amd.h>
+#include <cholmod.h>
+
+#include <algorithm>
+#include <cstddef>
+#include <new>
+#include <numeric>
+#include <stdexcept>
+#include <utility>
+
+#include "granpile/core/parallel.hpp"
+#include "granpile/world/blas_setup.hpp"
+
+namespace granpile {
+namespace {
+
+using SparseMatrix = Eigen::SparseMatrix<double>;
+
+cholmod_sparse lowerView(int n, int* columns, int* rows, double* values) {
+  cholmod_sparse a{};
+  a.nrow = a.ncol = static_cast<std::size_t>(n);
+  a.nzmax = static_cast<std::size_t>(columns[n]);
+  a.p = columns;
+  a.i = rows;
+  a.x = values;
+  a.stype = -1;  // the lower triangle
+  a.itype = CHOLMOD_INT;
+  a.xtype = CHOLMOD_REAL;
+  a.dtype = CHOLMOD_DOUBLE;
+  a.sorted = 1;
+  a.packed = 1;
+  return a;
+}
+
+cholmod_dense vectorView(Eigen::VectorXd& v) {
+  cholmod_dense d{};
+  d.nrow = d.d = d.nzmax = static_cast<std::size_t>(v.size());
+  d.ncol = 1;
+  d.x = v.data();
+  d.xtype = CHOLMOD_REAL;
+  d.dtype = CHOLMOD_DOUBLE;
+  return d;
+}
+
+void check(const cholmod_common& c) {
+  if (c.status == CHOLMOD_OUT_OF_MEMORY) throw std::bad_alloc();
+  if (c.status < CHOLMOD_OK) {
+    throw std::runtime_error("CHOLMOD failed with status " + std::to_string(c.status));
+  }
+}
+
+}  // namespace
+
+// One principal submatrix: its interior unknowns in AMD's order, then the separator's.
+struct SupernodalHalves::Half {
+  Half() {
+    cholmod_start(&c);
+    c.nmethods = 1;
+    c.method[0].ordering = CHOLMOD_NATURAL;  // the order below is already AMD's
+    c.postorder = 0;                         // which would mix interior and separator
+    c.supernodal = CHOLMOD_SUPERNODAL;
+    // Columns merged into larger supernodes than CHOLMOD's default (4, 16, 48 columns, at most
+    // 80, 10, 5 % added zeros) let BLAS work on bigger blocks: the factorisation took 0.118 s
+    // instead of 0.173 s on the L = 400 Hessian, 1.02 s instead of 1.35 s on the L = 1000 one.
+    c.nrelax[0] = 16;
+    c.nrelax[1] = 64;
+    c.nrelax[2] = 256;
+    c.zrelax[0] = 0.8;
+    c.zrelax[1] = 0.3;
+    c.zrelax[2] = 0.1;
+    c.quick_return_if_not_posdef = 1;
+    c.print = 0;  // a matrix that is not positive definite is an answer here, not an error
+  }
+  ~Half() {
+    cholmod_free_factor(&factor, &c);
+    cholmod_finish(&c);
+  }
+  Half(const Half&) = delete;
+  Half& operator=(const Half&) = delete;
+
+  int size() const { return static_cast<int>(global.size()); }
+
+  // The submatrix's lower triangle in this order, and its factor's structure.
+  void analyse(const SparseMatrix& lower, std::vector<int> interiorUnknowns,
+               const std::vector<int>& separator) {
+    const int n = static_cast<int>(lower.rows());
+    interior = static_cast<int>(interiorUnknowns.size());
+    std::vector<int> local(static_cast<std::size_t>(n), -1);
+    for (int k = 0; k < interior; ++k) local[interiorUnknowns[k]] = k;
+    // AMD on the interior block (its lower triangle: AMD orders the pattern of A + A^T).
+    std::vector<int> blockColumns(static_cast<std::size_t>(interior) + 1, 0), blockRows;
+    for (int k = 0; k < interior; ++k) {
+      for (SparseMatrix::InnerIterator it(lower, interiorUnknowns[k]); it; ++it) {
+        if (local[it.row()] >= 0) blockRows.push_back(local[it.row()]);
+      }
+      blockColumns[k + 1] = static_cast<int>(blockRows.size());
+    }
+    std::vector<int> order(static_cast<std::size_t>(interior));
+    double control[AMD_CONTROL];
+    amd_defaults(control);
+    if (interior > 0 && amd_order(interior, blockColumns.data(), blockRows.data(), order.data(),
+                                  control, nullptr) == AMD_OUT_OF_MEMORY) {
+      throw std::bad_alloc();
+    }
+    global.clear();
+    for (const int k : order) global.push_back(interiorUnknowns[k]);
+    global.insert(global.end(), separator.begin(), separator.end());
+    std::fill(local.begin(), local.end(), -1);
+    for (int k = 0; k < size(); ++k) local[global[k]] = k;
+    // The lower triangle in the local order, by a counting sort on columns; `source` maps each
+    // entry to its place in `lower`'s values.
+    std::vector<std::pair<int, int>> entries;  // (local column, local row)
+    std::vector<std::ptrdiff_t> from;
+    for (int j = 0; j < n; ++j) {
+      if (local[j] < 0) continue;
+      for (SparseMatrix::InnerIterator it(lower, j); it; ++it) {
+        const int i = local[it.row()];
+        if (i < 0) continue;
+        entries.emplace_back(std::min(i, local[j]), std::max(i, local[j]));
+        from.push_back(&it.value() - lower.valuePtr());
+      }
+    }
+    columns.assign(static_cast<std::size_t>(size()) + 1, 0);
+    for (const auto& e : entries) ++columns[static_cast<std::size_t>(e.first) + 1];
+    std::partial_sum(columns.begin(), columns.end(), columns.begin());
+    std::vector<int> next(columns.begin(), columns.end() - 1);
+    std::vector<std::size_t> byPlace(entries.size());
+    for (std::size_t k = 0; k < entries.size(); ++k) byPlace[next[entries[k].first]++] = k;
+    for (int j = 0; j < size(); ++j) {  // CHOLMOD wants each column's rows sorted
+      std::sort(
+          byPlace.begin() + columns[j], byPlace.begin() + columns[j + 1],
+          [&](std::size_t a, std::size_t b) { return entries[a].second < entries[b].second; });
+    }
+    rows.resize(entries.size());
+    source.resize(entries.size());
+    for (std::size_t k = 0; k < byPlace.size(); ++k) {
+      rows[k] = entries[byPlace[k]].second;
+      source[k] = from[byPlace[k]];
+    }
+    values.assign(rows.size(), 0.0);
+    cholmod_free_factor(&factor, &c);
+    cholmod_sparse a = lowerView(size(), columns.data(), rows.data(), values.data());
+    factor = cholmod_analyze(&a, &c);
+    check(c);
+  }
+
+  // True when positive definite; then `trailing` holds the separator's block of the factor.
+  bool factorise(const SparseMatrix& lower) {
+    for (std::size_t k = 0; k < values.size(); ++k) values[k] = lower.valuePtr()[source[k]];
+    cholmod_sparse a = lowerView(size(), columns.data(), rows.data(), values.data());
+    cholmod_factorize(&a, factor, &c);
+    if (c.status == CHOLMOD_NOT_POSDEF) return false;
+    check(c);
+    readTrailingBlock();
+    return true;
+  }
+
+  // The factor's columns from `interior` on, rows and columns counted from there: in a
+  // supernode of columns k1..k2-1 with the row list s[pi..pi+nrow), L(s[pi+r], k1+c) is
+  // x[px + c nrow + r], c = column - k1 (CHOLMOD's supernodal layout).
+  void readTrailingBlock() {
+    const int ns = size() - interior;
+    trailing.setZero(ns, ns);
+    const auto* super = static_cast<const int*>(factor->super);
+    const auto* pi = static_cast<const int*>(factor->pi);
+    const auto* px = static_cast<const int*>(factor->px);
+    const auto* s = static_cast<const int*>(factor->s);
+    const auto* x = static_cast<const double*>(factor->x);
+    for (std::size_t node = 0; node < factor->nsuper; ++node) {
+      const int first = super[node], end = super[node + 1];
+      if (end <= interior) continue;
+      const int rowCount = pi[node + 1] - pi[node];
+      for (int column = std::max(first, interior); column < end; ++column) {
+        const int offset = column - first;
+        for (int r = offset; r < rowCount; ++r) {
+          trailing(s[pi[node] + r] - interior, column - interior) =
+              x[px[node] + offset * rowCount + r];
+        }
+      }
+    }
+  }
+
+  Eigen::VectorXd solve(int system, Eigen::VectorXd b) {
+    cholmod_dense view = vectorView(b);
+    cholmod_dense* x = cholmod_solve(system, factor, &view, &c);
+    check(c);
+    const Eigen::VectorXd result =
+        Eigen::Map<const Eigen::VectorXd>(static_cast<const double*>(x->x), b.size());
+    cholmod_free_dense(&x, &c);
+    return result;
+  }
+
+  cholmod_common c{};
+  cholmod_factor* factor = nullptr;
+  std::vector<int> global;  // local index -> the matrix's
+  int interior = 0;
+  std::vector<int> columns, rows;
+  std::vector<double> values;
+  std::vector<std::ptrdiff_t> source;
+  Eigen::MatrixXd trailing;  // lower triangular
+};
+
+SupernodalHalves::SupernodalHalves() = default;
+SupernodalHalves::~SupernodalHalves() = default;
+
+void SupernodalHalves::analyse(const SparseMatrix& lower) {
+  const int n = static_cast<int>(lower.rows());
+  std::vector<int> part(static_cast<std::size_t>(n), 0);
+  halves_.clear();
+  halves_.push_back(std::make_unique<Half>());
+  if (n >= kSplitUnknowns) {
+    SparseMatrix pattern = lower;  // CHOLMOD wants non-const arrays, and reads only
+    cholmod_sparse a =
+        lowerView(n, pattern.outerIndexPtr(), pattern.innerIndexPtr(), pattern.valuePtr());
+    cholmod_bisect(&a, nullptr, 0, 1, part.data(), &halves_[0]->c);
+    check(halves_[0]->c);
+  }
+  std::vector<std::vector<int>> interior(2);
+  separator_.clear();
+  for (int i = 0; i < n; ++i) (part[i] == 2 ? separator_ : interior[part[i]]).push_back(i);
+  if (!interior[1].empty()) halves_.push_back(std::make_unique<Half>());
+  parallelTasks(static_cast<int>(halves_.size()),
+                [&](int h) { halves_[h]->analyse(lower, std::move(interior[h]), separator_); });
+  // H_SS, from the first half's submatrix, whose last columns are the separator's.
+  separatorEntries_.clear();
+  separatorPlaces_.clear();
+  const Half& first = *halves_[0];
+  for (int column = first.interior; column < first.size(); ++column) {
+    for (int k = first.columns[column]; k < first.columns[column + 1]; ++k) {
+      separatorEntries_.push_back(first.source[k]);
+      separatorPlaces_.emplace_back(first.rows[k] - first.interior, column - first.interior);
+    }
+  }
+}
+
+bool SupernodalHalves::factorise(const SparseMatrix& lower) {
+  std::vector<char> definite(halves_.size(), 0);
+  parallelTasks(
+      static_cast<int>(halves_.size()),
+      [&](int h) { definite[h] = halves_[h]->factorise(lower) ? 1 : 0; },
+      setUpBlas().concurrentCalls);
+  if (std::find(definite.begin(), definite.end(), 0) != definite.end()) return false;
+  if (separator_.empty()) return true;
+  const Eigen::Index ns = separatorSize();
+  Eigen::MatrixXd schur = Eigen::MatrixXd::Zero(ns, ns);
+  for (std::size_t k = 0; k < separatorEntries_.size(); ++k) {
+    schur(separatorPlaces_[k].first, separatorPlaces_[k].second) =
+        -lower.valuePtr()[separatorEntries_[k]];
+  }
+  for (const auto& half : halves_) {
+    schur.selfadjointView<Eigen::Lower>().rankUpdate(half->trailing);
+  }
+  schur_.compute(schur);
+  return schur_.info() == Eigen::Success;
+}
+
+// With each half's factor [L_II 0; L_SI T]: its forward solve on [b_I; 0] ends in y_S with
+// L_SI L_II^-1 b_I = -T y_S, so the separator solves S x_S = b_S + sum T y_S; the backward solve
+// on [y_I; T^T x_S] then gives the half's x_I (and x_S again).
+Eigen::VectorXd SupernodalHalves::solve(const Eigen::VectorXd& b) const {
+  const Eigen::Index ns = separatorSize();
+  std::vector<Eigen::VectorXd> forward(halves_.size());
+  parallelTasks(
+      static_cast<int>(halves_.size()),
+      [&](int h) {
+        Half& half = *halves_[h];
+        Eigen::VectorXd local = Eigen::VectorXd::Zero(half.size());
+        for (int k = 0; k < half.interior; ++k) local[k] = b[half.global[k]];
+        forward[h] = half.solve(CHOLMOD_L, std::move(local));
+      },
+      setUpBlas().concurrentCalls);
+  Eigen::VectorXd xS(ns);
+  if (ns > 0) {
+    Eigen::VectorXd rS(ns);
+    for (Eigen::Index k = 0; k < ns; ++k) rS[k] = b[separator_[k]];
+    for (std::size_t h = 0; h < halves_.size(); ++h) {
+      rS += halves_[h]->trailing.triangularView<Eigen::Lower>() * forward[h].tail(ns);
+    }
+    xS = schur_.solve(rS);
+  }
+  Eigen::VectorXd x(b.size());
+  parallelTasks(
+      static_cast<int>(halves_.size()),
+      [&](int h) {
+        Half& half = *halves_[h];
+        Eigen::VectorXd& y = forward[h];
+        if (ns > 0) y.tail(ns) = half.trailing.triangularView<Eigen::Lower>().transpose() * xS;
+        const Eigen::VectorXd local = half.solve(CHOLMOD_Lt, std::move(y));
+        for (int k = 0; k < half.interior; ++k) x[half.global[k]] = local[k];
+      },
+      setUpBlas().concurrentCalls);
+  for (Eigen::Index k = 0; k < ns; ++k) x[separator_[k]] = xS[k];
+  return x;
+}
+
+}  // namespace granpile

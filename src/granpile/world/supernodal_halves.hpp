@@ -1,0 +1,50 @@
+#pragma once
+/// SupernodalHalves: CHOLMOD's supernodal LL^T of a symmetric matrix, split in two.
+///
+/// A vertex separator S (METIS's, through CHOLMOD) splits the unknowns into halves A and B that
+/// share no entry. Each half's principal submatrix [A S; S^T H_SS], the separator ordered last,
+/// is factorised on its own (on two threads where there are two): its trailing block T_A is the
+/// Cholesky factor of H_SS - S_A, S_A = H_SA^T A^-1 H_AS. The dense Schur complement of the
+/// separator is then T_A T_A^T + T_B T_B^T - H_SS, and H is positive definite exactly when both
+/// halves and it are (Sylvester). The same work is done whatever the thread count, so the
+/// results are too. Below kSplitUnknowns the matrix is one half with no separator.
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+#include <cstddef>
+#include <memory>
+#include <utility>
+#include <vector>
+
+namespace granpile {
+
+class SupernodalHalves {
+ public:
+  /// Matrices with fewer unknowns are not split: the separator's dense work would not pay.
+  static constexpr Eigen::Index kSplitUnknowns = 20000;
+
+  SupernodalHalves();
+  ~SupernodalHalves();
+  SupernodalHalves(const SupernodalHalves&) = delete;
+  SupernodalHalves& operator=(const SupernodalHalves&) = delete;
+
+  /// The separator, each half's fill-reducing ordering (AMD) and its factor's structure.
+  void analyse(const Eigen::SparseMatrix<double>& lower);
+  /// Factorises `lower`, whose pattern was analysed; true when it is positive definite.
+  bool factorise(const Eigen::SparseMatrix<double>& lower);
+  /// x with A x = b for the last positive definite A.
+  Eigen::VectorXd solve(const Eigen::VectorXd& b) const;
+  /// The separator's size (0: not split).
+  Eigen::Index separatorSize() const { return static_cast<Eigen::Index>(separator_.size()); }
+
+ private:
+  struct Half;
+  std::vector<std::unique_ptr<Half>> halves_;
+  std::vector<int> separator_;  // global indices, ascending: the Schur complement's order
+  std::vector<std::ptrdiff_t> separatorEntries_;      // H_SS's lower entries in `lower`'s values
+  std::vector<std::pair<int, int>> separatorPlaces_;  // ... and their (row, column) in it
+  Eigen::LLT<Eigen::MatrixXd> schur_;
+};
+
+}  // namespace granpile
