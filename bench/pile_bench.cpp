@@ -67,7 +67,7 @@ void factorise(benchmark::State& state, CholeskyKind kind) {
       energy.pairsCloserThan(u, list.pairs(), 1e-6 * plan.settings.skin);
   energy.hessian(u, list.pairs(), h, {touching, plan.derived.linearStiffness});
   SparseCholesky f(kind);
-  f.analyse(h.lower);
+  f.analyse(h.lower, energy.sides());
   for (auto _ : state) {
     if (!f.factorise(h.lower)) state.SkipWithError("not positive definite");
   }

@@ -22,3 +22,7 @@ foreach(component CHOLMOD AMD SuiteSparseConfig)
                         IMPORTED_LOCATION "${${component}_LIBRARY}"
                         INTERFACE_INCLUDE_DIRECTORIES "${SUITESPARSE_INCLUDE_DIR}")
 endforeach()
+# The BLAS and LAPACK behind CHOLMOD (Debian's alternatives: OpenBLAS), called directly for the
+# separator's dense Schur complement (world/supernodal_halves.cpp).
+find_package(BLAS REQUIRED)
+find_package(LAPACK REQUIRED)

@@ -32,7 +32,7 @@ target_compile_options(granpile_core PUBLIC -ffp-contract=off)
 target_link_libraries(granpile_core PUBLIC fmt::fmt nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX
                                      Eigen3::Eigen
                                      PRIVATE tomlplusplus::tomlplusplus SuiteSparse::CHOLMOD SuiteSparse::AMD
-                                     SuiteSparse::SuiteSparseConfig)
+                                     SuiteSparse::SuiteSparseConfig LAPACK::LAPACK BLAS::BLAS)
 target_compile_definitions(granpile_core PUBLIC GRANPILE_VERSION="${PROJECT_VERSION}")
 granpile_set_warnings(granpile_core)
 granpile_set_sanitizers(granpile_core)

@@ -31,6 +31,7 @@
 #include <deque>
 #include <numbers>
 #include <unordered_set>
+#include <utility>
 
 #include "granpile/world/pile_energy.hpp"
 #include "granpile/world/simulation.hpp"
@@ -86,11 +87,12 @@ class EarlierFactorisation {
 // once per pattern (the Hessian's pattern changes only with the neighbour list).
 class DirectionSolver {
  public:
-  explicit DirectionSolver(CholeskyKind kind) : f_(kind) {}
+  DirectionSolver(CholeskyKind kind, std::vector<std::int8_t> sides)
+      : f_(kind), sides_(std::move(sides)) {}
   // True when `a` is positive definite.
   bool factorise(const SparseMatrix& a, long patternId) {
     if (patternId != pattern_) {
-      f_.analyse(a);
+      f_.analyse(a, sides_);
       pattern_ = patternId;
     }
     ++factorisations_;
@@ -143,6 +145,7 @@ class DirectionSolver {
 
  private:
   SparseCholesky f_;
+  std::vector<std::int8_t> sides_;  // the factorisation's two halves (PileEnergy::sides)
   long pattern_ = -1;
   bool valid_ = false;
   long factorisations_ = 0;
@@ -183,7 +186,7 @@ RelaxResult Simulation::relaxByNewton(const CheckCallback& onCheck) {
   };
 
   RelaxResult result;
-  DirectionSolver solver(settings_.cholesky);
+  DirectionSolver solver(settings_.cholesky, exact.sides());
   HessianPattern h;
   long hPattern = -1;  // the neighbour-list build h was made for
   const auto assemble = [&](const Eigen::VectorXd& x, const HeldPairs& held) {

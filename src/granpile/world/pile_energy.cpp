@@ -33,6 +33,19 @@ PileEnergy::PileEnergy(const ParticleStore& particles, const ContactLaw& law, do
   }
 }
 
+std::vector<std::int8_t> PileEnergy::sides() const {
+  std::vector<double> x(mobile_.size());
+  for (std::size_t k = 0; k < x.size(); ++k) x[k] = reference_[mobile_[k]].x;
+  std::vector<double> sorted = x;
+  const auto middle = sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2);
+  std::nth_element(sorted.begin(), middle, sorted.end());
+  std::vector<std::int8_t> side(2 * x.size(), 0);
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    side[2 * k] = side[2 * k + 1] = static_cast<std::int8_t>(x[k] >= *middle ? 1 : 0);
+  }
+  return side;
+}
+
 Vec2 PileEnergy::displacement(const Eigen::VectorXd& u, std::size_t i) const {
   const long k = unknown_[i];
   return k < 0 ? Vec2{} : Vec2{u[k], u[k + 1]};

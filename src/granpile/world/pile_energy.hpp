@@ -22,6 +22,7 @@
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 #include <array>
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -61,6 +62,10 @@ class PileEnergy {
   void place(const Eigen::VectorXd& u, ParticleStore& p) const;
   /// The mass of each unknown (m_i twice), for scaling.
   const Eigen::VectorXd& masses() const { return mass_; }
+  /// Per unknown, 0 where its grain lies left of the mobile grains' median x and 1 elsewhere:
+  /// the sides of the factorisation's split (supernodal_halves.hpp), mirror images in a
+  /// symmetric pile.
+  std::vector<std::int8_t> sides() const;
 
   /// Pi at displacements u, over the listed candidate pairs, J (relative to Pi at u = 0 for
   /// gravity, so that small changes keep their digits).

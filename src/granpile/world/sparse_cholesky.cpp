@@ -97,12 +97,12 @@ SparseCholesky::SparseCholesky(CholeskyKind kind) : factors_(std::make_unique<Fa
 
 SparseCholesky::~SparseCholesky() = default;
 
-void SparseCholesky::analyse(const SparseMatrix& lower) {
+void SparseCholesky::analyse(const SparseMatrix& lower, std::span<const std::int8_t> sides) {
   const SerialOpenMp serial;
   if (auto* f = std::get_if<Simplicial>(&factors_->f)) {
     f->analyzePattern(lower);
   } else {
-    std::get<SupernodalHalves>(factors_->f).analyse(lower);
+    std::get<SupernodalHalves>(factors_->f).analyse(lower, sides);
   }
 }
 

@@ -11,7 +11,9 @@
 
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
+#include <cstdint>
 #include <memory>
+#include <span>
 
 #include "granpile/world/relax_settings.hpp"
 
@@ -25,7 +27,9 @@ class SparseCholesky {
   SparseCholesky& operator=(const SparseCholesky&) = delete;
 
   /// The fill-reducing ordering and the factor's structure for the pattern of `lower`.
-  void analyse(const Eigen::SparseMatrix<double>& lower);
+  /// `sides` (0 or 1 per unknown, or empty) split the supernodal kind in two halves
+  /// (supernodal_halves.hpp).
+  void analyse(const Eigen::SparseMatrix<double>& lower, std::span<const std::int8_t> sides = {});
   /// Factorises `lower`, whose pattern was analysed; true when it is positive definite, and only
   /// then is solve() defined.
   bool factorise(const Eigen::SparseMatrix<double>& lower);

@@ -13,6 +13,14 @@
 #include "granpile/core/parallel.hpp"
 #include "granpile/world/blas_setup.hpp"
 
+// BLAS and LAPACK (Fortran interface: each character argument has a hidden length).
+extern "C" {
+void dsyrk_(const char* uplo, const char* trans, const int* n, const int* k, const double* alpha,
+            const double* a, const int* lda, const double* beta, double* c, const int* ldc,
+            std::size_t, std::size_t);
+void dpotrf_(const char* uplo, const int* n, double* a, const int* lda, int* info, std::size_t);
+}
+
 namespace granpile {
 namespace {
 
@@ -58,7 +66,7 @@ struct SupernodalHalves::Half {
   Half() {
     cholmod_start(&c);
     c.nmethods = 1;
-    c.method[0].ordering = CHOLMOD_NATURAL;  // the order below is already AMD's
+    c.method[0].ordering = CHOLMOD_NATURAL;  // the order given is already AMD's
     c.postorder = 0;                         // which would mix interior and separator
     c.supernodal = CHOLMOD_SUPERNODAL;
     // Columns merged into larger supernodes than CHOLMOD's default (4, 16, 48 columns, at most
@@ -82,32 +90,15 @@ struct SupernodalHalves::Half {
 
   int size() const { return static_cast<int>(global.size()); }
 
-  // The submatrix's lower triangle in this order, and its factor's structure.
-  void analyse(const SparseMatrix& lower, std::vector<int> interiorUnknowns,
+  // The submatrix's lower triangle in the order of `interiorUnknowns`, then `separator`, and its
+  // factor's structure.
+  void analyse(const SparseMatrix& lower, const std::vector<int>& interiorUnknowns,
                const std::vector<int>& separator) {
     const int n = static_cast<int>(lower.rows());
     interior = static_cast<int>(interiorUnknowns.size());
-    std::vector<int> local(static_cast<std::size_t>(n), -1);
-    for (int k = 0; k < interior; ++k) local[interiorUnknowns[k]] = k;
-    // AMD on the interior block (its lower triangle: AMD orders the pattern of A + A^T).
-    std::vector<int> blockColumns(static_cast<std::size_t>(interior) + 1, 0), blockRows;
-    for (int k = 0; k < interior; ++k) {
-      for (SparseMatrix::InnerIterator it(lower, interiorUnknowns[k]); it; ++it) {
-        if (local[it.row()] >= 0) blockRows.push_back(local[it.row()]);
-      }
-      blockColumns[k + 1] = static_cast<int>(blockRows.size());
-    }
-    std::vector<int> order(static_cast<std::size_t>(interior));
-    double control[AMD_CONTROL];
-    amd_defaults(control);
-    if (interior > 0 && amd_order(interior, blockColumns.data(), blockRows.data(), order.data(),
-                                  control, nullptr) == AMD_OUT_OF_MEMORY) {
-      throw std::bad_alloc();
-    }
-    global.clear();
-    for (const int k : order) global.push_back(interiorUnknowns[k]);
+    global = interiorUnknowns;
     global.insert(global.end(), separator.begin(), separator.end());
-    std::fill(local.begin(), local.end(), -1);
+    std::vector<int> local(static_cast<std::size_t>(n), -1);
     for (int k = 0; k < size(); ++k) local[global[k]] = k;
     // The lower triangle in the local order, by a counting sort on columns; `source` maps each
     // entry to its place in `lower`'s values.
@@ -154,6 +145,13 @@ struct SupernodalHalves::Half {
     if (c.status == CHOLMOD_NOT_POSDEF) return false;
     check(c);
     readTrailingBlock();
+    // T T^T, lower triangle, by BLAS (Eigen's own product runs without AVX in this build).
+    const int ns = size() - interior;
+    product.setZero(ns, ns);
+    const double one = 1.0;
+    if (ns > 0) {
+      dsyrk_("L", "N", &ns, &ns, &one, trailing.data(), &ns, &one, product.data(), &ns, 1, 1);
+    }
     return true;
   }
 
@@ -200,29 +198,46 @@ struct SupernodalHalves::Half {
   std::vector<double> values;
   std::vector<std::ptrdiff_t> source;
   Eigen::MatrixXd trailing;  // lower triangular
+  Eigen::MatrixXd product;   // trailing trailing^T, lower triangle
 };
 
 SupernodalHalves::SupernodalHalves() = default;
 SupernodalHalves::~SupernodalHalves() = default;
 
-void SupernodalHalves::analyse(const SparseMatrix& lower) {
+void SupernodalHalves::analyse(const SparseMatrix& lower, std::span<const std::int8_t> sides) {
   const int n = static_cast<int>(lower.rows());
-  std::vector<int> part(static_cast<std::size_t>(n), 0);
+  std::vector<int> part(static_cast<std::size_t>(n), 0);  // 0, 1, or 2: the separator
+  if (n >= kSplitUnknowns && sides.size() == static_cast<std::size_t>(n)) {
+    part.assign(sides.begin(), sides.end());
+    for (int j = 0; j < n; ++j) {
+      for (SparseMatrix::InnerIterator it(lower, j); it; ++it) {
+        if (sides[it.row()] != sides[j]) part[sides[j] == 0 ? j : it.row()] = 2;
+      }
+    }
+  }
   halves_.clear();
   halves_.push_back(std::make_unique<Half>());
-  if (n >= kSplitUnknowns) {
-    SparseMatrix pattern = lower;  // CHOLMOD wants non-const arrays, and reads only
-    cholmod_sparse a =
-        lowerView(n, pattern.outerIndexPtr(), pattern.innerIndexPtr(), pattern.valuePtr());
-    cholmod_bisect(&a, nullptr, 0, 1, part.data(), &halves_[0]->c);
-    check(halves_[0]->c);
+  // Each half's interior in the order AMD gives the whole matrix: eliminating a subset in that
+  // order, the separator last, fills no more than the whole does (at L = 1000, AMD on each half
+  // alone gave 45 % more work in all, and 40 % more in one mirror half than in the other).
+  std::vector<int> order(static_cast<std::size_t>(n));
+  double control[AMD_CONTROL];
+  amd_defaults(control);
+  if (n > 0 && amd_order(n, lower.outerIndexPtr(), lower.innerIndexPtr(), order.data(), control,
+                         nullptr) == AMD_OUT_OF_MEMORY) {
+    throw std::bad_alloc();
   }
   std::vector<std::vector<int>> interior(2);
   separator_.clear();
-  for (int i = 0; i < n; ++i) (part[i] == 2 ? separator_ : interior[part[i]]).push_back(i);
+  for (const int i : order) {
+    if (part[i] != 2) interior[part[i]].push_back(i);
+  }
+  for (int i = 0; i < n; ++i) {
+    if (part[i] == 2) separator_.push_back(i);
+  }
   if (!interior[1].empty()) halves_.push_back(std::make_unique<Half>());
   parallelTasks(static_cast<int>(halves_.size()),
-                [&](int h) { halves_[h]->analyse(lower, std::move(interior[h]), separator_); });
+                [&](int h) { halves_[h]->analyse(lower, interior[h], separator_); });
   // H_SS, from the first half's submatrix, whose last columns are the separator's.
   separatorEntries_.clear();
   separatorPlaces_.clear();
@@ -244,16 +259,16 @@ bool SupernodalHalves::factorise(const SparseMatrix& lower) {
   if (std::find(definite.begin(), definite.end(), 0) != definite.end()) return false;
   if (separator_.empty()) return true;
   const Eigen::Index ns = separatorSize();
-  Eigen::MatrixXd schur = Eigen::MatrixXd::Zero(ns, ns);
+  schur_.setZero(ns, ns);
   for (std::size_t k = 0; k < separatorEntries_.size(); ++k) {
-    schur(separatorPlaces_[k].first, separatorPlaces_[k].second) =
+    schur_(separatorPlaces_[k].first, separatorPlaces_[k].second) =
         -lower.valuePtr()[separatorEntries_[k]];
   }
-  for (const auto& half : halves_) {
-    schur.selfadjointView<Eigen::Lower>().rankUpdate(half->trailing);
-  }
-  schur_.compute(schur);
-  return schur_.info() == Eigen::Success;
+  for (const auto& half : halves_) schur_ += half->product;
+  const int n = static_cast<int>(ns);
+  int info = 0;
+  dpotrf_("L", &n, schur_.data(), &n, &info, 1);
+  return info == 0;
 }
 
 // With each half's factor [L_II 0; L_SI T]: its forward solve on [b_I; 0] ends in y_S with
@@ -278,7 +293,10 @@ Eigen::VectorXd SupernodalHalves::solve(const Eigen::VectorXd& b) const {
     for (std::size_t h = 0; h < halves_.size(); ++h) {
       rS += halves_[h]->trailing.triangularView<Eigen::Lower>() * forward[h].tail(ns);
     }
-    xS = schur_.solve(rS);
+    const auto factor = schur_.triangularView<Eigen::Lower>();
+    factor.solveInPlace(rS);
+    factor.transpose().solveInPlace(rS);
+    xS = rS;
   }
   Eigen::VectorXd x(b.size());
   parallelTasks(

@@ -1,19 +1,22 @@
 #pragma once
 /// SupernodalHalves: CHOLMOD's supernodal LL^T of a symmetric matrix, split in two.
 ///
-/// A vertex separator S (METIS's, through CHOLMOD) splits the unknowns into halves A and B that
-/// share no entry. Each half's principal submatrix [A S; S^T H_SS], the separator ordered last,
-/// is factorised on its own (on two threads where there are two): its trailing block T_A is the
-/// Cholesky factor of H_SS - S_A, S_A = H_SA^T A^-1 H_AS. The dense Schur complement of the
-/// separator is then T_A T_A^T + T_B T_B^T - H_SS, and H is positive definite exactly when both
-/// halves and it are (Sylvester). The same work is done whatever the thread count, so the
-/// results are too. Below kSplitUnknowns the matrix is one half with no separator.
+/// The caller puts each unknown on one of two sides (for a pile: left or right of its axis, so
+/// that the halves are mirror images and take the same work). The unknowns of side 0 coupled to
+/// side 1 form the separator S; the rest are halves A and B that share no entry. Each half's
+/// principal submatrix [A S; S^T H_SS], the separator ordered last, is factorised on its own (on
+/// two threads where there are two): its trailing block T_A is the Cholesky factor of
+/// H_SS - S_A, S_A = H_SA^T A^-1 H_AS. The dense Schur complement of the separator is then
+/// T_A T_A^T + T_B T_B^T - H_SS, and H is positive definite exactly when both halves and it are
+/// (Sylvester). The same work is done whatever the thread count, so the results are the same.
+/// Without sides, or below kSplitUnknowns, the matrix is one half with no separator.
 
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 #include <cstddef>
+#include <cstdint>
 #include <memory>
+#include <span>
 #include <utility>
 #include <vector>
 
@@ -29,8 +32,9 @@ class SupernodalHalves {
   SupernodalHalves(const SupernodalHalves&) = delete;
   SupernodalHalves& operator=(const SupernodalHalves&) = delete;
 
-  /// The separator, each half's fill-reducing ordering (AMD) and its factor's structure.
-  void analyse(const Eigen::SparseMatrix<double>& lower);
+  /// The separator, each half's fill-reducing ordering (AMD) and its factor's structure; `sides`
+  /// holds 0 or 1 per unknown, or is empty.
+  void analyse(const Eigen::SparseMatrix<double>& lower, std::span<const std::int8_t> sides);
   /// Factorises `lower`, whose pattern was analysed; true when it is positive definite.
   bool factorise(const Eigen::SparseMatrix<double>& lower);
   /// x with A x = b for the last positive definite A.
@@ -44,7 +48,7 @@ class SupernodalHalves {
   std::vector<int> separator_;  // global indices, ascending: the Schur complement's order
   std::vector<std::ptrdiff_t> separatorEntries_;      // H_SS's lower entries in `lower`'s values
   std::vector<std::pair<int, int>> separatorPlaces_;  // ... and their (row, column) in it
-  Eigen::LLT<Eigen::MatrixXd> schur_;
+  Eigen::MatrixXd schur_;  // the Schur complement's Cholesky factor, lower triangle
 };
 
 }  // namespace granpile

@@ -9,6 +9,7 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <numbers>
 #include <string>
@@ -88,36 +89,41 @@ Eigen::SparseMatrix<double> gridLaplacian(int m, double shift) {
   return a;
 }
 
-// Above SupernodalHalves::kSplitUnknowns the supernodal factorisation is split by a separator:
-// it solves as the simplicial one does, on one thread and two alike to the last bit, and still
-// sees a single negative eigenvalue.
-TEST(SparseCholesky, SplitByASeparatorSolvesAlikeOnOneAndTwoThreads) {
+// Above SupernodalHalves::kSplitUnknowns the supernodal factorisation is split in the halves
+// the caller gives: here the left and right columns of the grid, whose separator is the last
+// left column. It solves as the simplicial one does, on one thread and two alike to the last bit,
+// and still sees a single negative eigenvalue.
+TEST(SparseCholesky, SplitInTwoHalvesSolvesAlikeOnOneAndTwoThreads) {
   const int m = 250;  // 62 500 unknowns
   ASSERT_GE(m * m, SupernodalHalves::kSplitUnknowns);
   const double lowest = 4.0 - 4.0 * std::cos(std::numbers::pi / (m + 1));
   const Eigen::SparseMatrix<double> definite = gridLaplacian(m, 1e-3);
   const Eigen::SparseMatrix<double> indefinite = gridLaplacian(m, -1.5 * lowest);
+  std::vector<std::int8_t> sides(static_cast<std::size_t>(m * m));
+  for (int i = 0; i < m * m; ++i) sides[i] = static_cast<std::int8_t>(i % m >= m / 2 ? 1 : 0);
   const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(m * m, -1.0, 3.0);
   SparseCholesky simplicial(CholeskyKind::Simplicial);
   simplicial.analyse(definite);
   ASSERT_TRUE(simplicial.factorise(definite));
   const Eigen::VectorXd expected = simplicial.solve(b);
   std::vector<Eigen::VectorXd> solutions;
+  const int saved = omp_get_max_threads();
   for (const int threads : {1, 2}) {
     omp_set_num_threads(threads);
     SparseCholesky f(CholeskyKind::Supernodal);
-    f.analyse(definite);
+    f.analyse(definite, sides);
     ASSERT_TRUE(f.factorise(definite));
     solutions.push_back(f.solve(b));
     EXPECT_LT((solutions.back() - expected).norm(), 1e-10 * expected.norm());
     EXPECT_FALSE(f.factorise(indefinite));
   }
-  omp_set_num_threads(omp_get_num_procs());
+  omp_set_num_threads(saved);
   EXPECT_EQ(solutions[0], solutions[1]);
   SupernodalHalves halves;
-  halves.analyse(definite);
-  EXPECT_GT(halves.separatorSize(), 0);
-  EXPECT_LT(halves.separatorSize(), 4 * m);
+  halves.analyse(definite, sides);
+  EXPECT_EQ(halves.separatorSize(), m);
+  halves.analyse(definite, {});
+  EXPECT_EQ(halves.separatorSize(), 0);
 }
 
 }  // namespace
