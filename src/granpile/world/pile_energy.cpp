@@ -196,7 +196,7 @@ std::vector<char> PileEnergy::pairsCloserThan(const Eigen::VectorXd& u,
   std::vector<char> closer(pairs.size(), 0);
   forEachPair(
       u, pairs, {}, [&](std::size_t k, Vec2, double, double, double, double) { closer[k] = 1; },
-      [&](std::size_t k, double delta) { closer[k] = delta > -gap; });
+      [&](std::size_t k, double delta) { closer[k] = delta > -gap ? 1 : 0; });
   return closer;
 }
 

@@ -8,17 +8,21 @@
 #include <new>
 #include <numeric>
 #include <stdexcept>
+#include <string>
 #include <utility>
+#include <vector>
 
 #include "granpile/core/parallel.hpp"
 #include "granpile/world/blas_setup.hpp"
 
 // BLAS and LAPACK (Fortran interface: each character argument has a hidden length).
 extern "C" {
-void dsyrk_(const char* uplo, const char* trans, const int* n, const int* k, const double* alpha,
-            const double* a, const int* lda, const double* beta, double* c, const int* ldc,
-            std::size_t, std::size_t);
-void dpotrf_(const char* uplo, const int* n, double* a, const int* lda, int* info, std::size_t);
+void dsyrk_(  // NOLINT(readability-identifier-naming): the library's name
+    const char* uplo, const char* trans, const int* n, const int* k, const double* alpha,
+    const double* a, const int* lda, const double* beta, double* c, const int* ldc, std::size_t,
+    std::size_t);
+void dpotrf_(  // NOLINT(readability-identifier-naming)
+    const char* uplo, const int* n, double* a, const int* lda, int* info, std::size_t);
 }
 
 namespace granpile {
@@ -184,7 +188,7 @@ struct SupernodalHalves::Half {
     cholmod_dense view = vectorView(b);
     cholmod_dense* x = cholmod_solve(system, factor, &view, &c);
     check(c);
-    const Eigen::VectorXd result =
+    Eigen::VectorXd result =
         Eigen::Map<const Eigen::VectorXd>(static_cast<const double*>(x->x), b.size());
     cholmod_free_dense(&x, &c);
     return result;
