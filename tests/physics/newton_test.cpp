@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <map>
 #include <numbers>
@@ -225,6 +226,45 @@ TEST(NewtonHeld, ClosesTheGapsWhereAnEstimateExpectsContacts) {
   // which turns the contact normals by about (gap + delta) / r = 2.6 %.
   EXPECT_LT(afterFirstStep[1], 2e-2);
   EXPECT_LT(afterFirstStep[1], 0.05 * afterFirstStep[0]);
+}
+
+// The factorisation's halves (supernodal_halves.hpp) are the grains left and right of the pile's
+// axis: in the symmetric paper pile, the mirror image of every left grain is a right one, so
+// the halves are mirror images and take the same work (the axis' own grains go right).
+TEST(PileEnergySides, SplitThePaperPileIntoMirrorHalves) {
+  const RunPlan plan = planRun(parseScenarioFile(
+      std::string(GRANPILE_SOURCE_DIR) + "/scenarios/paper/linear.toml", {"pile.L=40"}));
+  const ParticleStore& p = plan.world.particles;
+  const PileEnergy energy(p, plan.world.law, plan.world.gravity);
+  const std::vector<std::int8_t> sides = energy.sides();
+  ASSERT_EQ(static_cast<Eigen::Index>(sides.size()), energy.dofs());
+  std::map<std::pair<long, long>, int> sideAt;  // by position in units of 1e-3 d
+  const auto key = [&](Vec2 x) {
+    return std::make_pair(std::lround(1e3 * x.x / plan.pile.diameter),
+                          std::lround(1e3 * x.z / plan.pile.diameter));
+  };
+  std::size_t k = 0;  // the unknowns are the mobile grains' x and z, in particle order
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.isFixed(i)) continue;
+    ASSERT_EQ(sides[2 * k], sides[2 * k + 1]);
+    sideAt[key(p.position[i])] = sides[2 * k];
+    ++k;
+  }
+  int left = 0, onAxis = 0;
+  for (const auto& [at, side] : sideAt) {
+    const auto mirror = sideAt.find({-at.first, at.second});
+    ASSERT_NE(mirror, sideAt.end());
+    if (at.first == 0) {
+      EXPECT_EQ(side, 1);
+      ++onAxis;
+    } else {
+      EXPECT_EQ(side, at.first < 0 ? 0 : 1);
+      EXPECT_NE(mirror->second, side);
+      left += side == 0 ? 1 : 0;
+    }
+  }
+  EXPECT_GT(left, 0);
+  EXPECT_EQ(2 * left + onAxis, static_cast<int>(sideAt.size()));
 }
 
 }  // namespace
