@@ -42,18 +42,18 @@ inline double parallelMax(std::ptrdiff_t n, ValueOf&& valueOf) {
 
 /// Calls task(k) for k in [0, n), each on a thread of its own while there are threads (none
 /// when `concurrent` is false): for a few large independent jobs. OpenMP regions inside a task
-/// run on its thread alone, as they do outside any task.
+/// run on its thread alone.
 template <class Task>
 inline void parallelTasks(int n, Task&& task, bool concurrent = true) {
   const int threads = concurrent ? std::min(n, omp_get_max_threads()) : 1;
-  if (threads <= 1) {
-    for (int k = 0; k < n; ++k) task(k);
-    return;
-  }
   const int levels = omp_get_max_active_levels();
-  omp_set_max_active_levels(1);
+  omp_set_max_active_levels(threads > 1 ? 1 : 0);
+  if (threads > 1) {
 #pragma omp parallel for num_threads(threads) schedule(static, 1)
-  for (int k = 0; k < n; ++k) task(k);
+    for (int k = 0; k < n; ++k) task(k);
+  } else {
+    for (int k = 0; k < n; ++k) task(k);
+  }
   omp_set_max_active_levels(levels);
 }
 

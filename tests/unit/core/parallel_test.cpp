@@ -1,4 +1,5 @@
-// parallelMax: the exact maximum, whatever the thread count and the loop length.
+// parallelMax: the exact maximum, whatever the thread count and the loop length. parallelTasks:
+// each task once, on threads of their own where there are two, with OpenMP inactive inside.
 
 #include "granpile/core/parallel.hpp"
 
@@ -31,6 +32,32 @@ TEST(ParallelMax, IsTheLargestValueOnOneAndTwoThreads) {
 TEST(ParallelMax, OfNothingIsMinusInfinity) {
   EXPECT_EQ(parallelMax(0, [](std::ptrdiff_t) { return 1.0; }),
             -std::numeric_limits<double>::infinity());
+}
+
+TEST(ParallelTasks, RunEachTaskOnceOnItsOwnThreadWithOpenMpInactiveInside) {
+  const int saved = omp_get_max_threads();
+  for (const int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    for (const bool concurrent : {false, true}) {
+      std::vector<int> runs(2, 0), thread(2, -1), innerTeam(2, 0);
+      parallelTasks(
+          2,
+          [&](int k) {
+            ++runs[k];
+            thread[k] = omp_get_thread_num();
+#pragma omp parallel num_threads(2)
+            {
+#pragma omp single
+              innerTeam[k] = omp_get_num_threads();
+            }
+          },
+          concurrent);
+      EXPECT_EQ(runs, std::vector<int>({1, 1}));
+      EXPECT_EQ(innerTeam, std::vector<int>({1, 1})) << threads << concurrent;
+      EXPECT_EQ(thread[1], threads == 2 && concurrent ? 1 : 0);
+    }
+  }
+  omp_set_num_threads(saved);
 }
 
 }  // namespace
