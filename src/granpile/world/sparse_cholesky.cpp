@@ -2,7 +2,6 @@
 
 #include <SuiteSparse_config.h>
 #include <amd.h>
-#include <omp.h>
 #include <sys/mman.h>
 
 #include <Eigen/SparseCholesky>
@@ -10,7 +9,6 @@
 #include <cstdlib>
 #include <cstring>
 #include <new>
-#include <type_traits>
 #include <variant>
 #include <vector>
 
@@ -39,22 +37,6 @@ struct SuiteSparseAmd {
                                  control, nullptr);
     if (status == AMD_OUT_OF_MEMORY) throw std::bad_alloc();
   }
-};
-
-// CHOLMOD 3 runs loops of its supernodal factorisation on 4 OpenMP threads, a number compiled
-// into the library (CHOLMOD_OMP_NUM_THREADS): on two cores they wait for each other. With every
-// OpenMP region inactive while CHOLMOD runs, the L = 100 Hessian took 2.3 ms instead of 4.8 ms,
-// the L = 400 one 103 ms instead of 171 ms (docs/performance.md); a serial factorisation is also
-// the same whatever the thread count.
-class SerialOpenMp {
- public:
-  SerialOpenMp() : levels_(omp_get_max_active_levels()) { omp_set_max_active_levels(0); }
-  ~SerialOpenMp() { omp_set_max_active_levels(levels_); }
-  SerialOpenMp(const SerialOpenMp&) = delete;
-  SerialOpenMp& operator=(const SerialOpenMp&) = delete;
-
- private:
-  int levels_;
 };
 
 // CHOLMOD's blocks from 2 MiB up on transparent huge pages, where the kernel allows them on
@@ -98,7 +80,6 @@ SparseCholesky::SparseCholesky(CholeskyKind kind) : factors_(std::make_unique<Fa
 SparseCholesky::~SparseCholesky() = default;
 
 void SparseCholesky::analyse(const SparseMatrix& lower, std::span<const std::int8_t> sides) {
-  const SerialOpenMp serial;
   if (auto* f = std::get_if<Simplicial>(&factors_->f)) {
     f->analyzePattern(lower);
   } else {
@@ -108,7 +89,6 @@ void SparseCholesky::analyse(const SparseMatrix& lower, std::span<const std::int
 
 bool SparseCholesky::factorise(const SparseMatrix& lower) {
   if (lower.rows() == 0) return false;
-  const SerialOpenMp serial;
   if (auto* f = std::get_if<Simplicial>(&factors_->f)) {
     f->factorize(lower);
     return f->info() == Eigen::Success && f->vectorD().minCoeff() > 0.0;
@@ -117,7 +97,6 @@ bool SparseCholesky::factorise(const SparseMatrix& lower) {
 }
 
 Eigen::VectorXd SparseCholesky::solve(const Eigen::VectorXd& b) const {
-  const SerialOpenMp serial;
   return std::visit([&](const auto& f) -> Eigen::VectorXd { return f.solve(b); }, factors_->f);
 }
 

@@ -221,9 +221,11 @@ void SupernodalHalves::analyse(const SparseMatrix& lower, std::span<const std::i
   }
   halves_.clear();
   halves_.push_back(std::make_unique<Half>());
-  // Each half's interior in the order AMD gives the whole matrix: eliminating a subset in that
-  // order, the separator last, fills no more than the whole does (at L = 1000, AMD on each half
-  // alone gave 45 % more work in all, and 40 % more in one mirror half than in the other).
+  // Each half's interior in the order AMD gives the whole matrix: eliminated in that order, with
+  // the separator last, the interior fills no more than in the whole factor; the separator's
+  // dense block, in both halves, adds the rest (at L = 1000 14 % more work than the whole
+  // factor, against 45 % with AMD on each half alone, 40 % more in one mirror half than in the
+  // other).
   std::vector<int> order(static_cast<std::size_t>(n));
   double control[AMD_CONTROL];
   amd_defaults(control);
@@ -254,6 +256,10 @@ void SupernodalHalves::analyse(const SparseMatrix& lower, std::span<const std::i
   }
 }
 
+// Every CHOLMOD call runs inside parallelTasks, whose tasks keep OpenMP inactive: CHOLMOD 3 runs
+// loops of its supernodal factorisation on 4 OpenMP threads, a number compiled into the library
+// (CHOLMOD_OMP_NUM_THREADS), which on two cores wait for each other (the L = 100 Hessian took
+// 4.8 ms instead of 2.3 ms, the L = 400 one 171 ms instead of 103 ms: docs/performance.md).
 bool SupernodalHalves::factorise(const SparseMatrix& lower) {
   std::vector<char> definite(halves_.size(), 0);
   parallelTasks(
