@@ -30,9 +30,14 @@ void gearStep(benchmark::State& state, const std::string& law) {
   const RunPlan plan = paperPlan(law, state.range(0));
   Simulation sim(plan.world, plan.settings);
   for (int s = 0; s < 500; ++s) sim.step();  // past the start, contacts closing
+  const long buildsBefore = sim.state().listBuilds;
   for (auto _ : state) sim.step();
   const auto n = static_cast<double>(plan.world.particles.size());
   state.counters["particles"] = n;
+  // The list's (serial) builds per step within the timed steps.
+  state.counters["list_builds_per_step"] =
+      benchmark::Counter(static_cast<double>(sim.state().listBuilds - buildsBefore),
+                         benchmark::Counter::kAvgIterations);
   state.counters["steps_per_s"] =
       benchmark::Counter(1.0, benchmark::Counter::kIsIterationInvariantRate);
   state.counters["particle_steps_per_s"] =

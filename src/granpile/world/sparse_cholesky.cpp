@@ -1,13 +1,9 @@
 #include "granpile/world/sparse_cholesky.hpp"
 
-#include <SuiteSparse_config.h>
 #include <amd.h>
-#include <sys/mman.h>
 
 #include <Eigen/SparseCholesky>
 #include <cstdint>
-#include <cstdlib>
-#include <cstring>
 #include <new>
 #include <variant>
 #include <vector>
@@ -39,28 +35,6 @@ struct SuiteSparseAmd {
   }
 };
 
-// CHOLMOD's blocks from 2 MiB up on transparent huge pages, where the kernel allows them on
-// request (madvise mode): it allocates its factor anew for each factorisation, and on 4 KiB pages
-// touching it first took an L = 400 run 29 000 page faults, 17 % of its time
-// (docs/performance.md). The advice is only advice: where it fails, the pages stay small.
-constexpr std::size_t kHugePage = std::size_t{2} << 20;
-
-void* hugePageMalloc(std::size_t size) {
-  if (size < kHugePage) return std::malloc(size);
-  const std::size_t rounded = (size + kHugePage - 1) / kHugePage * kHugePage;
-  void* p = std::aligned_alloc(kHugePage, rounded);
-  if (p != nullptr) madvise(p, rounded, MADV_HUGEPAGE);
-  return p;
-}
-
-void* hugePageCalloc(std::size_t count, std::size_t size) {
-  if (size != 0 && count > SIZE_MAX / size) return nullptr;
-  if (count * size < kHugePage) return std::calloc(count, size);
-  void* p = hugePageMalloc(count * size);
-  if (p != nullptr) std::memset(p, 0, count * size);
-  return p;
-}
-
 }  // namespace
 
 using Simplicial = Eigen::SimplicialLDLT<SparseMatrix, Eigen::Lower, SuiteSparseAmd>;
@@ -72,8 +46,6 @@ struct SparseCholesky::Factors {
 SparseCholesky::SparseCholesky(CholeskyKind kind) : factors_(std::make_unique<Factors>()) {
   if (kind == CholeskyKind::Simplicial) return;
   setUpBlas();
-  SuiteSparse_config.malloc_func = hugePageMalloc;  // free() and realloc() take these blocks too
-  SuiteSparse_config.calloc_func = hugePageCalloc;
   factors_->f.emplace<SupernodalHalves>();
 }
 
