@@ -26,22 +26,28 @@ RunPlan paperPlan(const std::string& law, long bottomCount,
   return planRun(parseScenarioFile(path, overrides));
 }
 
+// Each iteration is the 100 steps between two checks of a relaxation (Simulation::advance, whose
+// corrector and next predictor share a loop); seconds_per_step is the time per step.
 void gearStep(benchmark::State& state, const std::string& law) {
+  constexpr long kSteps = 100;
   const RunPlan plan = paperPlan(law, state.range(0));
   Simulation sim(plan.world, plan.settings);
-  for (int s = 0; s < 500; ++s) sim.step();  // past the start, contacts closing
+  sim.advance(500);  // past the start, contacts closing
   const long buildsBefore = sim.state().listBuilds;
-  for (auto _ : state) sim.step();
+  for (auto _ : state) sim.advance(kSteps);
   const auto n = static_cast<double>(plan.world.particles.size());
+  const auto steps = static_cast<double>(kSteps);
   state.counters["particles"] = n;
   // The list's (serial) builds per step within the timed steps.
   state.counters["list_builds_per_step"] =
-      benchmark::Counter(static_cast<double>(sim.state().listBuilds - buildsBefore),
+      benchmark::Counter(static_cast<double>(sim.state().listBuilds - buildsBefore) / steps,
                          benchmark::Counter::kAvgIterations);
+  state.counters["seconds_per_step"] = benchmark::Counter(
+      steps, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
   state.counters["steps_per_s"] =
-      benchmark::Counter(1.0, benchmark::Counter::kIsIterationInvariantRate);
+      benchmark::Counter(steps, benchmark::Counter::kIsIterationInvariantRate);
   state.counters["particle_steps_per_s"] =
-      benchmark::Counter(n, benchmark::Counter::kIsIterationInvariantRate);
+      benchmark::Counter(n * steps, benchmark::Counter::kIsIterationInvariantRate);
 }
 
 // To a residual of 1e-6 of a grain's weight, where the stresses have settled (Newton: 1e-10).

@@ -188,23 +188,31 @@ RunPlan polygonPile(int bottomCount) {
   return planRun(parseScenarioFile(path, {"pile.L=" + std::to_string(bottomCount)}));
 }
 
-TEST(PolygonPileSteps, OneAndTwoThreadsAndARestoredStateAgreeBitForBit) {
+// Also advance(n), whose corrector and next predictor share one loop, against n single steps.
+TEST(PolygonPileSteps, OneAndTwoThreadsARestoredStateAndFusedStepsAgreeBitForBit) {
   const RunPlan plan = polygonPile(160);
-  const auto run = [&](int threads, const SimulationState* from, int steps) {
+  const auto run = [&](int threads, const SimulationState* from, int steps, bool fused) {
     omp_set_num_threads(threads);
     Simulation sim(plan.world, plan.settings);
     if (from != nullptr) sim.restore(*from);
-    for (int s = 0; s < steps; ++s) sim.step();
+    if (fused) {
+      sim.advance(steps);
+    } else {
+      for (int s = 0; s < steps; ++s) sim.step();
+    }
     return std::make_pair(sim.world().particles, sim.state());
   };
   const int saved = omp_get_max_threads();
-  const auto [one, oneState] = run(1, nullptr, 200);
-  const auto [two, twoState] = run(2, nullptr, 200);
-  const auto [half, halfState] = run(2, nullptr, 100);
-  const auto [resumed, resumedState] = run(1, &halfState, 100);
+  const auto [one, oneState] = run(1, nullptr, 200, false);
+  const auto [two, twoState] = run(2, nullptr, 200, false);
+  const auto [half, halfState] = run(2, nullptr, 100, false);
+  const auto [resumed, resumedState] = run(1, &halfState, 100, false);
+  const auto [fused, fusedState] = run(2, nullptr, 200, true);
   omp_set_num_threads(saved);
   ASSERT_GT(oneState.pairs.size(), 8192u);
-  for (const ParticleStore* p : {&two, &resumed}) {
+  EXPECT_EQ(oneState.gear, fusedState.gear);
+  EXPECT_EQ(oneState.spin, fusedState.spin);
+  for (const ParticleStore* p : {&two, &resumed, &fused}) {
     EXPECT_EQ(one.position, p->position);
     EXPECT_EQ(one.angle, p->angle);
     EXPECT_EQ(one.angularVelocity, p->angularVelocity);

@@ -49,21 +49,10 @@ void BasicGear5<T>::restore(const std::array<std::vector<T>, 6>& scaled, std::sp
 
 template <class T>
 void BasicGear5<T>::predict(std::span<T> position, std::span<T> velocity) {
-  const double invDt = 1.0 / dt_;
-  parallelFor(static_cast<std::ptrdiff_t>(r_[0].size()), [&](std::ptrdiff_t i) {
-    T& r0 = r_[0][i];
-    T& r1 = r_[1][i];
-    T& r2 = r_[2][i];
-    T& r3 = r_[3][i];
-    T& r4 = r_[4][i];
-    const T r5 = r_[5][i];
-    r0 += r1 + r2 + r3 + r4 + r5;
-    r1 += 2.0 * r2 + 3.0 * r3 + 4.0 * r4 + 5.0 * r5;
-    r2 += 3.0 * r3 + 6.0 * r4 + 10.0 * r5;
-    r3 += 4.0 * r4 + 10.0 * r5;
-    r4 += 5.0 * r5;
-    position[i] = r0;
-    velocity[i] = invDt * r1;
+  parallelFor(static_cast<std::ptrdiff_t>(r_[0].size()), [&](std::ptrdiff_t k) {
+    const auto i = static_cast<std::size_t>(k);
+    predictOne(i);
+    write(i, position, velocity);
   });
 }
 

@@ -47,6 +47,12 @@ class BasicGear5 {
   /// and never stored.
   template <class AccelerationOf>
   void correctWith(AccelerationOf&& accelerationOf, std::span<T> position, std::span<T> velocity);
+  /// correctWith, followed particle by particle by the next step's predict(): one pass over the
+  /// derivatives instead of two, with the same numbers. Leaves the predicted state in `position`
+  /// and `velocity`.
+  template <class AccelerationOf>
+  void correctAndPredictWith(AccelerationOf&& accelerationOf, std::span<T> position,
+                             std::span<T> velocity);
 
   /// The time step, s.
   double dt() const { return dt_; }
@@ -60,6 +66,31 @@ class BasicGear5 {
   const std::array<std::vector<T>, 6>& scaledDerivatives() const { return r_; }
 
  private:
+  // The Taylor (Pascal-triangle) step of particle i's derivatives.
+  void predictOne(std::size_t i) {
+    T& r0 = r_[0][i];
+    T& r1 = r_[1][i];
+    T& r2 = r_[2][i];
+    T& r3 = r_[3][i];
+    T& r4 = r_[4][i];
+    const T r5 = r_[5][i];
+    r0 += r1 + r2 + r3 + r4 + r5;
+    r1 += 2.0 * r2 + 3.0 * r3 + 4.0 * r4 + 5.0 * r5;
+    r2 += 3.0 * r3 + 6.0 * r4 + 10.0 * r5;
+    r3 += 4.0 * r4 + 10.0 * r5;
+    r4 += 5.0 * r5;
+  }
+  // Gear's correction of particle i with its acceleration a.
+  void correctOne(std::size_t i, T a) {
+    const T delta = 0.5 * dt_ * dt_ * a - r_[2][i];
+    for (int m = 0; m < 6; ++m) r_[m][i] += kCorrector[m] * delta;
+  }
+  // Particle i's position and velocity from its derivatives.
+  void write(std::size_t i, std::span<T> position, std::span<T> velocity) const {
+    position[i] = r_[0][i];
+    velocity[i] = (1.0 / dt_) * r_[1][i];
+  }
+
   double dt_;
   std::array<std::vector<T>, 6> r_;
 };
@@ -68,14 +99,22 @@ template <class T>
 template <class AccelerationOf>
 void BasicGear5<T>::correctWith(AccelerationOf&& accelerationOf, std::span<T> position,
                                 std::span<T> velocity) {
-  const double invDt = 1.0 / dt_;
-  const double half = 0.5 * dt_ * dt_;
   parallelFor(static_cast<std::ptrdiff_t>(r_[0].size()), [&](std::ptrdiff_t k) {
     const auto i = static_cast<std::size_t>(k);
-    const T delta = half * accelerationOf(i) - r_[2][i];
-    for (int m = 0; m < 6; ++m) r_[m][i] += kCorrector[m] * delta;
-    position[i] = r_[0][i];
-    velocity[i] = invDt * r_[1][i];
+    correctOne(i, accelerationOf(i));
+    write(i, position, velocity);
+  });
+}
+
+template <class T>
+template <class AccelerationOf>
+void BasicGear5<T>::correctAndPredictWith(AccelerationOf&& accelerationOf, std::span<T> position,
+                                          std::span<T> velocity) {
+  parallelFor(static_cast<std::ptrdiff_t>(r_[0].size()), [&](std::ptrdiff_t k) {
+    const auto i = static_cast<std::size_t>(k);
+    correctOne(i, accelerationOf(i));
+    predictOne(i);
+    write(i, position, velocity);
   });
 }
 

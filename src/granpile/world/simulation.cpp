@@ -74,34 +74,47 @@ void Simulation::computeForces(double g) {
 }
 
 void Simulation::step() {
-  if (settings_.method == RelaxMethod::Fire) {
-    fireStep();
-  } else {
-    gearStep();
-  }
-  ++step_;
+  advance(1);
 }
 
-void Simulation::gearStep() {
+void Simulation::advance(long steps) {
+  for (long s = 0; s < steps; ++s) {
+    if (settings_.method == RelaxMethod::Fire) {
+      fireStep();
+    } else {
+      gearStep(s > 0, s + 1 < steps);
+    }
+    ++step_;
+  }
+}
+
+void Simulation::gearStep(bool predicted, bool predictNext) {
   ParticleStore& p = world_.particles;
-  gear_.predict(p.position, p.velocity);
-  if (rotates_) spin_.predict(p.angle, p.angularVelocity);
+  if (!predicted) {
+    gear_.predict(p.position, p.velocity);
+    if (rotates_) spin_.predict(p.angle, p.angularVelocity);
+  }
   neighbors_.update(p);
   computeForces(gravityAt(time() + settings_.dt));
   const double gamma = settings_.globalDamping;
-  gear_.correctWith(
-      [&](std::size_t i) {
-        return p.invMass[i] == 0.0 ? Vec2{} : p.invMass[i] * p.force[i] - gamma * p.velocity[i];
-      },
-      p.position, p.velocity);
+  const auto acceleration = [&](std::size_t i) {
+    return p.invMass[i] == 0.0 ? Vec2{} : p.invMass[i] * p.force[i] - gamma * p.velocity[i];
+  };
+  if (predictNext) {
+    gear_.correctAndPredictWith(acceleration, p.position, p.velocity);
+  } else {
+    gear_.correctWith(acceleration, p.position, p.velocity);
+  }
   if (!rotates_) return;
-  spin_.correctWith(
-      [&](std::size_t i) {
-        return p.invInertia[i] == 0.0
-                   ? 0.0
-                   : p.invInertia[i] * p.torque[i] - gamma * p.angularVelocity[i];
-      },
-      p.angle, p.angularVelocity);
+  const auto angularAcceleration = [&](std::size_t i) {
+    return p.invInertia[i] == 0.0 ? 0.0
+                                  : p.invInertia[i] * p.torque[i] - gamma * p.angularVelocity[i];
+  };
+  if (predictNext) {
+    spin_.correctAndPredictWith(angularAcceleration, p.angle, p.angularVelocity);
+  } else {
+    spin_.correctWith(angularAcceleration, p.angle, p.angularVelocity);
+  }
 }
 
 // One FIRE 2.0 step with the semi-implicit Euler integrator. The state lives in the Gear
@@ -255,9 +268,10 @@ RelaxResult Simulation::relax(const CheckCallback& onCheck) {
   if (settings_.method == RelaxMethod::Newton) return relaxByNewton(onCheck);
   RelaxResult result;
   while (true) {
-    step();
+    // To the next multiple of checkEvery, or to maxSteps.
+    advance(std::max(1L, std::min(settings_.checkEvery - step_ % settings_.checkEvery,
+                                  settings_.maxSteps - step_)));
     const bool last = step_ >= settings_.maxSteps;
-    if (step_ % settings_.checkEvery != 0 && !last) continue;
     result.last = check();
     result.reason = abortReason(result.last);
     if (!result.reason.empty()) {

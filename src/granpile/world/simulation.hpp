@@ -94,6 +94,9 @@ class Simulation {
 
   /// One step of the relaxation method: a Gear predictor-corrector step, or a FIRE step.
   void step();
+  /// `steps` steps; between two Gear steps the corrector and the next predictor share one loop
+  /// (the same numbers as step() after step(), in one pass over the derivatives instead of two).
+  void advance(long steps);
   /// Forces, energies, residual and the abort measures at the current state.
   StateCheck check();
   /// Steps until static, aborted, stopped by `onCheck`, or maxSteps.
@@ -119,7 +122,8 @@ class Simulation {
  private:
   void computeForces(double g);
   RelaxResult relaxByNewton(const CheckCallback& onCheck);
-  void gearStep();
+  // `predicted`: the last step already predicted this one; `predictNext`: predict the next one.
+  void gearStep(bool predicted, bool predictNext);
   void fireStep();
   std::string abortReason(const StateCheck& check);
 

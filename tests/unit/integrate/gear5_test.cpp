@@ -75,6 +75,34 @@ double amplitudeGrowthPerPeriod(double omegaDt) {
   return std::pow(std::hypot(end.x, end.v), 1.0 / periods) - 1.0;
 }
 
+// The corrector fused with the next predictor (Simulation::advance) does the same arithmetic as
+// the two loops one after the other, bit for bit.
+TEST(Gear5, CorrectAndPredictGivesTheNumbersOfCorrectThenPredict) {
+  const double dt = 0.05;
+  std::vector<Vec2> x{{1.0, 0.5}, {-0.3, 2.0}, {0.7, -1.1}}, v{{0.0, 0.2}, {1.0, 0.0}, {-0.4, 0.3}};
+  Gear5 apart(dt), fused(dt);
+  apart.start(x, v);
+  fused.start(x, v);
+  std::vector<Vec2> xa = x, va = v, xf = x, vf = v;
+  // A nonlinear, velocity-dependent force, so that every derivative takes part.
+  const auto accelerationOf = [](const std::vector<Vec2>& pos, const std::vector<Vec2>& vel) {
+    return [&](std::size_t i) {
+      return -lengthSquared(pos[i]) * pos[i] - 0.3 * vel[i] + Vec2{0.0, -1.0};
+    };
+  };
+  apart.predict(xa, va);
+  fused.predict(xf, vf);
+  for (int s = 0; s < 200; ++s) {
+    apart.correctWith(accelerationOf(xa, va), xa, va);
+    apart.predict(xa, va);
+    fused.correctAndPredictWith(accelerationOf(xf, vf), xf, vf);
+  }
+  EXPECT_EQ(apart.scaledDerivatives(), fused.scaledDerivatives());
+  EXPECT_EQ(xa, xf);
+  EXPECT_EQ(va, vf);
+  EXPECT_GT(std::abs(xa[0].x - x[0].x), 0.1);  // it moved
+}
+
 TEST(Gear5, StabilityLimitUsedByThePlannerHolds) {
   // At the planner's limit the undamped amplitude grows by < 0.3 % per period; beyond it the
   // scheme becomes unusable quickly.
