@@ -64,9 +64,9 @@ struct CheckpointPolicy {
 // status. A run cut short (aborted, or stopped by a signal) writes a checkpoint and its outputs
 // so far, marked not converged.
 int runAndWrite(const granpile::RunPlan& plan, const fs::path& out, const CheckpointPolicy& policy,
-                const granpile::SimulationState* resume = nullptr) {
+                const granpile::SimulationState* resume = nullptr, double progressEvery = -1.0) {
   using namespace granpile;
-  ProgressReporter progress(plan.settings, stderr);
+  ProgressReporter progress(plan.settings, stderr, progressEvery);
   progress.phase(
       fmt::format("{}: {} law, L = {}, {} particles, dt = {:.3g} s, gamma = {:.3g} 1/s{}",
                   plan.spec.name, nameOf(plan.world.law), plan.pile.bottomCount,
@@ -88,11 +88,12 @@ int runAndWrite(const granpile::RunPlan& plan, const fs::path& out, const Checkp
     return true;
   };
   int coarsePile = 0;
-  const auto coarseHook = [&](int bottomCount, const StateCheck&) {
+  const auto coarseHook = [&](int bottomCount, const StateCheck& c) {
     if (bottomCount != coarsePile) {
       progress.phase(fmt::format("Newton's start: the static pile with L = {}", bottomCount));
       coarsePile = bottomCount;
     }
+    progress.onCheck(c, bottomCount);
     return gSignal.load() == 0;
   };
   RunOutcome outcome = runPlan(plan, hook, resume, coarseHook);
@@ -142,7 +143,8 @@ struct RunOptions {
   std::vector<std::string> overrides;
   std::string checkpoint;
   double checkpointEvery = -1.0;
-  int threads = 0;  // 0: OpenMP's default
+  double progressEvery = -1.0;  // negative: ProgressReporter's default
+  int threads = 0;              // 0: OpenMP's default
 };
 
 int runCommand(const RunOptions& o) {
@@ -164,7 +166,7 @@ int runCommand(const RunOptions& o) {
   const CheckpointPolicy policy{
       o.checkpoint.empty() ? out / "checkpoint.gpck" : fs::path(o.checkpoint), o.checkpointEvery};
   prepareOutputFolder(out);
-  return runAndWrite(plan, out, policy, resumed ? &resumed->state : nullptr);
+  return runAndWrite(plan, out, policy, resumed ? &resumed->state : nullptr, o.progressEvery);
 }
 
 int reproduceCommand(const fs::path& out, const std::string& scenarioDir) {
@@ -219,6 +221,10 @@ int main(int argc, char** argv) {
                   "checkpoint file (default OUT/checkpoint.gpck)");
   run->add_option("--checkpoint-every", runOptions.checkpointEvery,
                   "write a checkpoint every this many seconds of wall-clock time")
+      ->check(CLI::NonNegativeNumber);
+  run->add_option("--progress-every", runOptions.progressEvery,
+                  "a progress line at most every this many seconds, 0: at every check (default: "
+                  "0.2, redrawn in place, on a terminal; 30 otherwise)")
       ->check(CLI::NonNegativeNumber);
   run->add_flag_callback(
       "--help-scenario",

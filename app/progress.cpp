@@ -8,10 +8,14 @@
 
 namespace granpile {
 
-ProgressReporter::ProgressReporter(const RelaxSettings& settings, std::FILE* out)
+ProgressReporter::ProgressReporter(const RelaxSettings& settings, std::FILE* out,
+                                   double everySeconds)
     : settings_(settings),
       out_(out),
       terminal_(::isatty(::fileno(out)) != 0),
+      every_(everySeconds >= 0.0 ? everySeconds
+             : terminal_         ? 0.2
+                                 : 30.0),
       start_(std::chrono::steady_clock::now()),
       lastPrint_(start_) {}
 
@@ -35,7 +39,23 @@ double ProgressReporter::estimateSecondsLeft(const StateCheck& c) const {
   return steps * secondsPerStep;
 }
 
-void ProgressReporter::onCheck(const StateCheck& c) {
+// Newton's iterations converge quadratically at the end and not before, so they get no estimate
+// of the time left; its smaller piles say which pile they are.
+std::string ProgressReporter::progressText(const StateCheck& c, int smallerPile) const {
+  const double elapsed =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  if (settings_.method == RelaxMethod::Newton) {
+    return fmt::format("{}Newton iteration {:>4}  residual = {:.2e}  {:.1f} s",
+                       smallerPile > 0 ? fmt::format("smaller pile L = {}: ", smallerPile) : "",
+                       c.step, c.maxResidual, elapsed);
+  }
+  const double left = estimateSecondsLeft(c);
+  const std::string eta = std::isfinite(left) ? fmt::format("~{:.1f} s left", left) : "settling";
+  return fmt::format("step {:>9}  t = {:.4e} s  KE/PE = {:.2e}  residual = {:.2e}  {}", c.step,
+                     c.time, c.keOverPe, c.maxResidual, eta);
+}
+
+void ProgressReporter::onCheck(const StateCheck& c, int smallerPile) {
   if (c.rampDone && !rampReported_) {
     rampReported_ = true;  // FIRE and Newton have no ramp: full gravity from the start
     if (settings_.rampTime > 0.0 && !terminal_) {
@@ -43,14 +63,17 @@ void ProgressReporter::onCheck(const StateCheck& c) {
     }
   }
   const auto now = std::chrono::steady_clock::now();
-  if (terminal_ && now - lastPrint_ > std::chrono::milliseconds(200) && previous_.step > 0) {
+  // MD's estimate needs two checks; a Newton iteration is worth a line from the first.
+  const bool ready = previous_.step > 0 || settings_.method == RelaxMethod::Newton;
+  if (ready && now - lastPrint_ >= every_) {
     lastPrint_ = now;
-    const double left = estimateSecondsLeft(c);
-    const std::string eta = std::isfinite(left) ? fmt::format("~{:.1f} s left", left) : "settling";
-    fmt::print(out_, "\r  step {:>9}  t = {:.4e} s  KE/PE = {:.2e}  residual = {:.2e}  {}   ",
-               c.step, c.time, c.keOverPe, c.maxResidual, eta);
+    if (terminal_) {
+      fmt::print(out_, "\r  {}   ", progressText(c, smallerPile));
+      liveLine_ = true;
+    } else {
+      fmt::print(out_, "granpile:   {}\n", progressText(c, smallerPile));
+    }
     std::fflush(out_);
-    liveLine_ = true;
   }
   previous_ = c;
 }

@@ -1,5 +1,7 @@
 #pragma once
-/// Progress of a relaxation on stderr: a live line on a terminal, one line per phase otherwise.
+/// Progress of a relaxation on stderr: one line per phase, and between them a progress line at
+/// most every `everySeconds` (by default 0.2 s on a terminal, where the line is redrawn in place,
+/// and 30 s otherwise, one line each, so that a log shows a long run advancing).
 
 #include <chrono>
 #include <cstdio>
@@ -13,10 +15,12 @@ namespace granpile {
 /// Receives every StateCheck of a run and reports it.
 class ProgressReporter {
  public:
-  /// `settings`: the run's thresholds; `out`: where to write (stderr).
-  ProgressReporter(const RelaxSettings& settings, std::FILE* out);
-  /// Called at every check.
-  void onCheck(const StateCheck& check);
+  /// `settings`: the run's thresholds; `out`: where to write (stderr); `everySeconds`: the
+  /// interval of the progress lines (negative: the default above; 0: at every check).
+  ProgressReporter(const RelaxSettings& settings, std::FILE* out, double everySeconds = -1.0);
+  /// Called at every check; `smallerPile`: the bottom row of the smaller pile Newton starts
+  /// from that the check is of (0: the run's own pile).
+  void onCheck(const StateCheck& check, int smallerPile = 0);
   /// Ends the live line, if any.
   void finish();
   /// A one-line message on its own line.
@@ -24,10 +28,12 @@ class ProgressReporter {
 
  private:
   double estimateSecondsLeft(const StateCheck& check) const;
+  std::string progressText(const StateCheck& check, int smallerPile) const;
 
   RelaxSettings settings_;
   std::FILE* out_;
   bool terminal_;
+  std::chrono::duration<double> every_;
   bool liveLine_ = false;
   bool rampReported_ = false;
   std::chrono::steady_clock::time_point start_;

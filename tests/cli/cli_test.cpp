@@ -78,6 +78,28 @@ TEST_F(Cli, SmallPileWritesTheDocumentedFiles) {
   }
 }
 
+// Off a terminal, progress lines come every 30 s by default (none in a run this short), and at
+// every check with --progress-every 0: Newton's name its iteration and, before the run's own
+// pile, the smaller pile it starts from.
+TEST_F(Cli, ProgressLinesComeAtTheGivenIntervalAndNameNewtonsSmallerPile) {
+  const fs::path scenario = write("newton.toml", "[pile]\nL = 60\n[relax]\nmethod = \"newton\"\n");
+  const auto run = [&](const std::string& more) {
+    const std::string cmd = std::string(GRANPILE_BINARY) + " run " + scenario.string() + " --out " +
+                            (dir_ / "out").string() + more + " 2>" + (dir_ / "stderr.txt").string();
+    EXPECT_EQ(std::system(cmd.c_str()), 0);
+    return readFile(dir_ / "stderr.txt");
+  };
+  const std::string quiet = run("");
+  EXPECT_EQ(quiet.find("granpile:   "), std::string::npos) << quiet;
+  const std::string every = run(" --progress-every 0");
+  EXPECT_NE(every.find("granpile:   smaller pile L = 30: Newton iteration    1  residual = "),
+            std::string::npos)
+      << every;
+  EXPECT_NE(every.find("granpile:   Newton iteration    1  residual = "), std::string::npos)
+      << every;
+  EXPECT_LT(every.find("smaller pile L = 30"), every.find("granpile:   Newton iteration"));
+}
+
 TEST_F(Cli, SetOverridesAKey) {
   const fs::path scenario = write("small.toml", kSmallPile);
   ASSERT_EQ(
