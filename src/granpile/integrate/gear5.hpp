@@ -44,15 +44,18 @@ class BasicGear5 {
   }
   /// The same with accelerationOf(i), called once per particle with the predicted state still
   /// in `position` and `velocity`: the acceleration is computed in the corrector's own loop,
-  /// and never stored.
+  /// and never stored. With `predictNext`, the next step's predict() follows particle by
+  /// particle in the same loop (one pass over the derivatives instead of two, the same numbers)
+  /// and leaves the predicted state in `position` and `velocity`.
   template <class AccelerationOf>
-  void correctWith(AccelerationOf&& accelerationOf, std::span<T> position, std::span<T> velocity);
-  /// correctWith, followed particle by particle by the next step's predict(): one pass over the
-  /// derivatives instead of two, with the same numbers. Leaves the predicted state in `position`
-  /// and `velocity`.
-  template <class AccelerationOf>
-  void correctAndPredictWith(AccelerationOf&& accelerationOf, std::span<T> position,
-                             std::span<T> velocity);
+  void correctWith(AccelerationOf&& accelerationOf, std::span<T> position, std::span<T> velocity,
+                   bool predictNext = false) {
+    if (predictNext) {
+      correctLoop<true>(accelerationOf, position, velocity);
+    } else {
+      correctLoop<false>(accelerationOf, position, velocity);
+    }
+  }
 
   /// The time step, s.
   double dt() const { return dt_; }
@@ -66,6 +69,8 @@ class BasicGear5 {
   const std::array<std::vector<T>, 6>& scaledDerivatives() const { return r_; }
 
  private:
+  template <bool kPredictNext, class AccelerationOf>
+  void correctLoop(AccelerationOf& accelerationOf, std::span<T> position, std::span<T> velocity);
   // The Taylor (Pascal-triangle) step of particle i's derivatives.
   void predictOne(std::size_t i) {
     T& r0 = r_[0][i];
@@ -96,24 +101,13 @@ class BasicGear5 {
 };
 
 template <class T>
-template <class AccelerationOf>
-void BasicGear5<T>::correctWith(AccelerationOf&& accelerationOf, std::span<T> position,
+template <bool kPredictNext, class AccelerationOf>
+void BasicGear5<T>::correctLoop(AccelerationOf& accelerationOf, std::span<T> position,
                                 std::span<T> velocity) {
   parallelFor(static_cast<std::ptrdiff_t>(r_[0].size()), [&](std::ptrdiff_t k) {
     const auto i = static_cast<std::size_t>(k);
     correctOne(i, accelerationOf(i));
-    write(i, position, velocity);
-  });
-}
-
-template <class T>
-template <class AccelerationOf>
-void BasicGear5<T>::correctAndPredictWith(AccelerationOf&& accelerationOf, std::span<T> position,
-                                          std::span<T> velocity) {
-  parallelFor(static_cast<std::ptrdiff_t>(r_[0].size()), [&](std::ptrdiff_t k) {
-    const auto i = static_cast<std::size_t>(k);
-    correctOne(i, accelerationOf(i));
-    predictOne(i);
+    if constexpr (kPredictNext) predictOne(i);
     write(i, position, velocity);
   });
 }

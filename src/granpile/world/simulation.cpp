@@ -100,21 +100,15 @@ void Simulation::gearStep(bool predicted, bool predictNext) {
   const auto acceleration = [&](std::size_t i) {
     return p.invMass[i] == 0.0 ? Vec2{} : p.invMass[i] * p.force[i] - gamma * p.velocity[i];
   };
-  if (predictNext) {
-    gear_.correctAndPredictWith(acceleration, p.position, p.velocity);
-  } else {
-    gear_.correctWith(acceleration, p.position, p.velocity);
-  }
+  gear_.correctWith(acceleration, p.position, p.velocity, predictNext);
   if (!rotates_) return;
-  const auto angularAcceleration = [&](std::size_t i) {
-    return p.invInertia[i] == 0.0 ? 0.0
-                                  : p.invInertia[i] * p.torque[i] - gamma * p.angularVelocity[i];
-  };
-  if (predictNext) {
-    spin_.correctAndPredictWith(angularAcceleration, p.angle, p.angularVelocity);
-  } else {
-    spin_.correctWith(angularAcceleration, p.angle, p.angularVelocity);
-  }
+  spin_.correctWith(
+      [&](std::size_t i) {
+        return p.invInertia[i] == 0.0
+                   ? 0.0
+                   : p.invInertia[i] * p.torque[i] - gamma * p.angularVelocity[i];
+      },
+      p.angle, p.angularVelocity, predictNext);
 }
 
 // One FIRE 2.0 step with the semi-implicit Euler integrator. The state lives in the Gear

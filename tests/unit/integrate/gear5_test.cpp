@@ -95,7 +95,7 @@ TEST(Gear5, CorrectAndPredictGivesTheNumbersOfCorrectThenPredict) {
   for (int s = 0; s < 200; ++s) {
     apart.correctWith(accelerationOf(xa, va), xa, va);
     apart.predict(xa, va);
-    fused.correctAndPredictWith(accelerationOf(xf, vf), xf, vf);
+    fused.correctWith(accelerationOf(xf, vf), xf, vf, true);
   }
   EXPECT_EQ(apart.scaledDerivatives(), fused.scaledDerivatives());
   EXPECT_EQ(xa, xf);
