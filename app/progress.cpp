@@ -51,8 +51,10 @@ std::string ProgressReporter::progressText(const StateCheck& c, int smallerPile)
   }
   const double left = estimateSecondsLeft(c);
   const std::string eta = std::isfinite(left) ? fmt::format("~{:.1f} s left", left) : "settling";
-  return fmt::format("step {:>9}  t = {:.4e} s  KE/PE = {:.2e}  residual = {:.2e}  {}", c.step,
-                     c.time, c.keOverPe, c.maxResidual, eta);
+  const std::string damping =
+      settings_.adaptiveDamping ? fmt::format("  gamma = {:.3g} 1/s", c.globalDamping) : "";
+  return fmt::format("step {:>9}  t = {:.4e} s  KE/PE = {:.2e}  residual = {:.2e}{}  {}", c.step,
+                     c.time, c.keOverPe, c.maxResidual, damping, eta);
 }
 
 void ProgressReporter::onCheck(const StateCheck& c, int smallerPile) {

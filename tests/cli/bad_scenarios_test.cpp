@@ -90,6 +90,8 @@ const std::vector<BadScenario>& badScenarios() {
       {"skin too large", "[relax]\nskin = 2\n", "relax.skin"},
       {"unknown relax method", "[relax]\nmethod = \"simplex\"\n",
        "relax.method must be \"md\", \"fire\" or \"newton\""},
+      {"adaptive damping with FIRE", "[relax]\nmethod = \"fire\"\nadaptive_damping = true\n",
+       "relax.adaptive_damping = true needs relax.method = \"md\""},
       {"ramp with FIRE", "[relax]\nmethod = \"fire\"\n[gravity]\nramp_time = 1e-3\n",
        "gravity.ramp_time has no meaning"},
       {"bad --set value", "", "--set pile.L=2: pile.L", "--set pile.L=2"},

@@ -110,15 +110,21 @@ long stepsToStatic(const std::vector<std::string>& overrides) {
   return o.relax.last.step;
 }
 
-TEST(DerivedDamping, BeatsADampingTenTimesTooHighOrTooLow) {
+// The default (gamma from gamma_0, adapted after the ramp) against a fixed gamma a factor 10 off
+// gamma_0; the adaptation started from that bad gamma must also beat it.
+TEST(AutomaticDamping, BeatsAFixedDampingTenTimesTooHighOrTooLow) {
   const std::vector<std::string> pile = {"pile.L=40"};
   const RunPlan plan = planRun(parseScenarioText("[pile]\nL = 40\n[contact]\ne = 0.5\n", "x"));
+  ASSERT_TRUE(plan.settings.adaptiveDamping);
   const double gamma = plan.settings.globalDamping;
-  const long derived = stepsToStatic(pile);
+  const long automatic = stepsToStatic(pile);
   for (double factor : {0.1, 10.0}) {
     std::vector<std::string> fixed = pile;
     fixed.push_back("relax.global_damping=" + std::to_string(factor * gamma));
-    EXPECT_LT(derived, stepsToStatic(fixed)) << "gamma x " << factor;
+    const long fixedSteps = stepsToStatic(fixed);
+    EXPECT_LT(automatic, fixedSteps) << "gamma x " << factor;
+    fixed.emplace_back("relax.adaptive_damping=true");
+    EXPECT_LT(stepsToStatic(fixed), fixedSteps) << "adapted from gamma x " << factor;
   }
 }
 

@@ -43,5 +43,33 @@ TEST(RestingDisk, HertzOverlapIsTwoThirdsPower) {
   EXPECT_NEAR(restingOverlap(HertzLaw({k, 100.0}), m, g), expected, 1e-7 * expected);
 }
 
+// A grain on a fixed one with a linear, undamped contact is one mode of omega^2 = k/m: the
+// adaptive damping must measure it along any motion and settle at gamma = 1.5 omega, from a
+// start too low or too high.
+TEST(RestingDisk, AdaptiveDampingSettlesAtOneAndAHalfTimesTheContactFrequency) {
+  const double r = 0.75e-3, m = 6.6e-6, k = 8e3;
+  const double omega = std::sqrt(k / m);
+  for (const double start : {0.9 * omega, 4.0 * omega}) {
+    World world;
+    world.particles.add({0, 0}, r, m, true, 0);
+    world.particles.add({0, 2 * r}, r, m, false, 1);
+    world.law = LinearLaw({k, 0.0});
+    world.gravity = 9.81;
+    RelaxSettings settings;
+    settings.dt = 2e-7;
+    settings.globalDamping = start;
+    settings.adaptiveDamping = true;
+    settings.dampingWindow = 100;  // 0.7 rad of the mode
+    settings.rampTime = 1e-3;
+    settings.residual = 1e-8;
+    settings.keOverPe = 1e-20;
+    settings.skin = 0.1 * r;
+    Simulation sim(world, settings);
+    const RelaxResult result = sim.relax();
+    EXPECT_TRUE(result.converged()) << "start " << start;
+    EXPECT_NEAR(result.last.globalDamping, 1.5 * omega, 1e-6 * omega) << "start " << start;
+  }
+}
+
 }  // namespace
 }  // namespace granpile

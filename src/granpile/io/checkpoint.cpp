@@ -109,6 +109,12 @@ void writeCheckpoint(const std::filesystem::path& path, const Checkpoint& c) {
   payload.put<std::int64_t>(s.keRisingChecks);
   payload.put(s.previousKineticEnergy);
   payload.put(s.fire);
+  payload.put(s.damping.gamma);
+  payload.put<std::int64_t>(s.damping.measuredAt);
+  payload.put(s.damping.position);
+  payload.put(s.damping.force);
+  payload.put(s.damping.angle);
+  payload.put(s.damping.torque);
 
   Writer file;
   file.bytes().append(kMagic, sizeof(kMagic));
@@ -160,6 +166,12 @@ Checkpoint readCheckpoint(const std::filesystem::path& path) {
   s.keRisingChecks = r.get<std::int64_t>();
   s.previousKineticEnergy = r.get<double>();
   s.fire = r.get<FireState>();
+  s.damping.gamma = r.get<double>();
+  s.damping.measuredAt = r.get<std::int64_t>();
+  s.damping.position = r.getVector<Vec2>();
+  s.damping.force = r.getVector<Vec2>();
+  s.damping.angle = r.getVector<double>();
+  s.damping.torque = r.getVector<double>();
   if (!r.done()) throw InputError(fmt::format("{}: corrupt checkpoint (trailing bytes)", name));
   return c;
 }

@@ -17,7 +17,7 @@
 namespace granpile {
 
 /// The checkpoint format this granpile reads and writes.
-inline constexpr std::uint32_t kCheckpointVersion = 3;  // 2: FIRE's state; 3: angles
+inline constexpr std::uint32_t kCheckpointVersion = 4;  // 2: FIRE's state; 3: angles; 4: damping
 
 /// What a checkpoint holds.
 struct Checkpoint {

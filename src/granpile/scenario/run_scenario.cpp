@@ -105,6 +105,7 @@ nlohmann::json scenarioJson(const ScenarioSpec& s) {
         {"check_dt", s.relax.checkDt},
         {"coarse_start", s.relax.coarseStart},
         {"global_damping", orNull(s.relax.globalDamping)},
+        {"adaptive_damping", orNull(s.relax.adaptiveDamping)},
         {"ke_over_pe", s.relax.keOverPe},
         {"residual", s.relax.residual},
         {"max_steps", s.relax.maxSteps},
@@ -142,6 +143,10 @@ nlohmann::json summaryJson(const RunOutcome& o) {
                             {"coarse_piles", coarsePilesJson(o.coarsePiles)},
                             {"residuals", o.relax.newtonResiduals}}
            : nlohmann::json(nullptr)},
+      {"md", plan.settings.method == RelaxMethod::Md
+                 ? nlohmann::json{{"adaptive_damping", plan.settings.adaptiveDamping},
+                                  {"final_global_damping", o.relax.last.globalDamping}}
+                 : nlohmann::json(nullptr)},
       {"n_particles", o.particles.size()},
       {"n_mobile", mobile},
       {"n_contacts", o.contacts.size()},
@@ -172,6 +177,7 @@ nlohmann::json summaryJson(const RunOutcome& o) {
         {"slowest_frequency", plan.derived.slowestFrequency},
         {"dt", plan.settings.dt},
         {"global_damping", plan.settings.globalDamping},
+        {"damping_window", plan.settings.dampingWindow},
         {"ramp_time", plan.settings.rampTime},
         {"abort_ke_rising_checks", plan.settings.abortKeRisingChecks},
         {"skin", plan.settings.skin}}},

@@ -50,12 +50,14 @@ struct RelaxSection {
   bool coarseStart = true;              ///< Newton: start from the static pile L/2
   std::string factorisation = "auto";   ///< Newton: "auto", "simplicial" or "supernodal"
   std::optional<double> globalDamping;  ///< 1/s; default from the pile's slowest mode
-  double keOverPe = 1e-8;               ///< E_kin/E_pot threshold
-  double residual = 1e-4;               ///< max |F_i|/(m_i g) threshold
-  long maxSteps = 2000000;              ///< step limit
-  long checkEvery = 100;                ///< steps between checks
-  double skin = 0.05;                   ///< Verlet skin in units of d0
-  double abortOverlap = 0.1;            ///< abort when an overlap exceeds this fraction of d
+  /// "md": gamma follows the slowest motion; default: on unless globalDamping is given
+  std::optional<bool> adaptiveDamping;
+  double keOverPe = 1e-8;     ///< E_kin/E_pot threshold
+  double residual = 1e-4;     ///< max |F_i|/(m_i g) threshold
+  long maxSteps = 2000000;    ///< step limit
+  long checkEvery = 100;      ///< steps between checks
+  double skin = 0.05;         ///< Verlet skin in units of d0
+  double abortOverlap = 0.1;  ///< abort when an overlap exceeds this fraction of d
   /// Abort when E_kin rises this many checks in a row; default: one period of the pile's slowest
   /// mode, and at least 50.
   std::optional<long> abortKeRisingChecks;

@@ -23,15 +23,19 @@ enum class CholeskyKind {
 struct RelaxSettings {
   RelaxMethod method = RelaxMethod::Md;  ///< the relaxation method
   double dt = 0.0;                       ///< s, time step
-  double globalDamping = 0.0;            ///< 1/s, gamma in a = F/m - gamma v
-  double rampTime = 0.0;                 ///< s, gravity rises from 0 to g over this time
-  double keOverPe = 1e-8;                ///< stop when E_kin/E_pot is below this ...
-  double residual = 1e-4;                ///< ... and max |F_i|/(m_i g) over mobile particles is too
-  long maxSteps = 1000000;               ///< stop (not converged) after this many steps
-  long checkEvery = 100;                 ///< steps between two checks of the stop criterion
-  double skin = 0.0;                     ///< m, Verlet-list skin
-  double abortOverlap = 0.1;             ///< abort: an overlap above this fraction of the diameter
-  long abortKeRisingChecks = 50;         ///< abort: E_kin rising at this many checks in a row
+  double globalDamping = 0.0;            ///< 1/s, gamma in a = F/m - gamma v (its start value)
+  /// MD: after the ramp gamma follows the pile's slowest motion, measured every dampingWindow
+  /// steps (Simulation::adaptDamping); off: gamma stays globalDamping.
+  bool adaptiveDamping = false;
+  long dampingWindow = 400;       ///< steps between two measurements of the slowest motion
+  double rampTime = 0.0;          ///< s, gravity rises from 0 to g over this time
+  double keOverPe = 1e-8;         ///< stop when E_kin/E_pot is below this ...
+  double residual = 1e-4;         ///< ... and max |F_i|/(m_i g) over mobile particles is too
+  long maxSteps = 1000000;        ///< stop (not converged) after this many steps
+  long checkEvery = 100;          ///< steps between two checks of the stop criterion
+  double skin = 0.0;              ///< m, Verlet-list skin
+  double abortOverlap = 0.1;      ///< abort: an overlap above this fraction of the diameter
+  long abortKeRisingChecks = 50;  ///< abort: E_kin rising at this many checks in a row
   /// Newton: the start is the untouched lattice, not an estimate of the static state, so the
   /// first step closes the touching contacts and a nonlinear law starts from the linear one.
   bool newtonFromLattice = true;

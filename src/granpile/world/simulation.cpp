@@ -26,6 +26,13 @@ constexpr double kFireAlphaStart = 0.25;   // alpha_start
 constexpr double kFireAlphaShrink = 0.99;  // f_alpha
 constexpr double kFireMaxDt = 10.0;        // dt_max / dt_MD
 constexpr double kFireMinDt = 0.02;        // dt_min / dt_MD
+
+// The adaptive global damping: gamma = 1.5 omega for the measured slowest motion, the factor
+// of the derived start gamma_0 = 1.5 omega_1 (run_plan.cpp), kept within these multiples of
+// gamma_0 (a pile that falls along a negative curvature gets the lowest).
+constexpr double kDampingPerOmega = 1.5;
+constexpr double kLeastDamping = 0.125;
+constexpr double kMostDamping = 2.0;
 }  // namespace
 
 Simulation::Simulation(World world, const RelaxSettings& settings)
@@ -48,6 +55,7 @@ Simulation::Simulation(World world, const RelaxSettings& settings)
   }
   fire_.dt = settings.dt;
   fire_.alpha = kFireAlphaStart;
+  damping_.gamma = settings.globalDamping;
   gear_.start(p.position, p.velocity);
   if (rotates_) spin_.start(p.angle, p.angularVelocity);
   neighbors_.build(world_.particles);
@@ -96,7 +104,7 @@ void Simulation::gearStep(bool predicted, bool predictNext) {
   }
   neighbors_.update(p);
   computeForces(gravityAt(time() + settings_.dt));
-  const double gamma = settings_.globalDamping;
+  const double gamma = damping_.gamma;
   const auto acceleration = [&](std::size_t i) {
     return p.invMass[i] == 0.0 ? Vec2{} : p.invMass[i] * p.force[i] - gamma * p.velocity[i];
   };
@@ -258,6 +266,46 @@ std::string Simulation::abortReason(const StateCheck& c) {
   return {};
 }
 
+// At the first check a window after the last measurement: the Rayleigh quotient of the Hessian
+// along the displacement dx since then, omega^2 = -dx.dF / dx.M dx with dF the change of the net
+// forces (polygons: with the turns, torques and moments of inertia), and gamma halfway (in log) to
+// 1.5 omega. Over the window the fast modes average out of
+// dx, so omega is that of the slow motion that the damping must follow: at L = 1000 it falls to
+// about half of omega_1 once the pile has collapsed (docs/performance.md).
+void Simulation::adaptDamping() {
+  const ParticleStore& p = world_.particles;
+  DampingState& d = damping_;
+  if (d.measuredAt >= 0 && step_ - d.measuredAt < settings_.dampingWindow) return;
+  if (d.measuredAt >= 0) {
+    double curvature = 0.0, inertia = 0.0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (p.isFixed(i)) continue;
+      const Vec2 dx = p.position[i] - d.position[i];
+      curvature -= dot(dx, p.force[i] - d.force[i]);
+      inertia += p.mass[i] * lengthSquared(dx);
+      if (rotates_) {
+        const double turn = p.angle[i] - d.angle[i];
+        curvature -= turn * (p.torque[i] - d.torque[i]);
+        inertia += p.inertia[i] * turn * turn;
+      }
+    }
+    const double least = kLeastDamping * settings_.globalDamping;
+    const double target =
+        curvature > 0.0 ? kDampingPerOmega * std::sqrt(curvature / inertia) : least;
+    if (inertia > 0.0) {
+      d.gamma =
+          std::sqrt(d.gamma * std::clamp(target, least, kMostDamping * settings_.globalDamping));
+    }
+  }
+  d.measuredAt = step_;
+  d.position = p.position;
+  d.force = p.force;
+  if (rotates_) {
+    d.angle = p.angle;
+    d.torque = p.torque;
+  }
+}
+
 RelaxResult Simulation::relax(const CheckCallback& onCheck) {
   if (settings_.method == RelaxMethod::Newton) return relaxByNewton(onCheck);
   RelaxResult result;
@@ -267,6 +315,8 @@ RelaxResult Simulation::relax(const CheckCallback& onCheck) {
                                   settings_.maxSteps - step_)));
     const bool last = step_ >= settings_.maxSteps;
     result.last = check();
+    if (settings_.adaptiveDamping && result.last.rampDone) adaptDamping();
+    result.last.globalDamping = damping_.gamma;
     result.reason = abortReason(result.last);
     if (!result.reason.empty()) {
       result.ending = RelaxEnding::Aborted;
@@ -307,6 +357,7 @@ SimulationState Simulation::state() const {
   s.keRisingChecks = keRisingChecks_;
   s.previousKineticEnergy = previousKineticEnergy_;
   s.fire = fire_;
+  s.damping = damping_;
   return s;
 }
 
@@ -326,6 +377,13 @@ void Simulation::restore(const SimulationState& s) {
       }
     }
   }
+  const std::size_t angles = rotates_ ? p.size() : 0;
+  if (s.damping.measuredAt >= 0 &&
+      (s.damping.position.size() != p.size() || s.damping.force.size() != p.size() ||
+       s.damping.angle.size() != angles || s.damping.torque.size() != angles)) {
+    throw SimulationError(fmt::format("damping state for {} particles cannot continue a run of {}",
+                                      s.damping.position.size(), p.size()));
+  }
   step_ = s.step;
   gear_.restore(s.gear, p.position, p.velocity);
   if (rotates_) spin_.restore(s.spin, p.angle, p.angularVelocity);
@@ -333,6 +391,7 @@ void Simulation::restore(const SimulationState& s) {
   keRisingChecks_ = s.keRisingChecks;
   previousKineticEnergy_ = s.previousKineticEnergy;
   fire_ = s.fire;
+  damping_ = s.damping;
 }
 
 }  // namespace granpile

@@ -3,8 +3,9 @@
 ///
 /// One step: predict (Gear5) -> refresh the Verlet list if needed -> forces at the predicted
 /// state (gravity g(t) plus contacts) -> accelerations a = F/m - gamma v for mobile particles,
-/// 0 for immobile ones -> correct. Polygons also rotate: their angles take the same Gear steps
-/// with the angular acceleration tau/I - gamma omega. Gravity is ramped smoothly,
+/// 0 for immobile ones -> correct. With RelaxSettings::adaptiveDamping gamma follows the slowest
+/// motion of the pile after the ramp (adaptDamping). Polygons also rotate: their angles take the
+/// same Gear steps with the angular acceleration tau/I - gamma omega. Gravity is ramped smoothly,
 ///   g(t) = g (1 - cos(pi t / T)) / 2 for t < T, g afterwards,
 /// so that the pile is loaded quasi-statically and no shock wave runs through it.
 ///
@@ -39,6 +40,7 @@ struct StateCheck {
   long nonFiniteParticle = -1;     ///< a particle with a non-finite position or force, or -1
   long escapedParticle = -1;       ///< a mobile particle outside the domain, or -1
   bool rampDone = false;           ///< gravity has reached its final value
+  double globalDamping = 0.0;      ///< MD: gamma from here to the next check, 1/s
 };
 
 /// How a relaxation ended.
@@ -69,6 +71,17 @@ struct FireState {
   long negativeSteps = 0;  ///< consecutive steps with P <= 0
 };
 
+/// The adaptive global damping (RelaxSettings::adaptiveDamping): gamma now, and the state of the
+/// last measurement, which the next one compares with.
+struct DampingState {
+  double gamma = 0.0;          ///< 1/s, the global damping now
+  long measuredAt = -1;        ///< the step of the last measurement; -1: none yet
+  std::vector<Vec2> position;  ///< the positions then
+  std::vector<Vec2> force;     ///< the net forces then (gravity and contacts)
+  std::vector<double> angle;   ///< polygons: the angles then
+  std::vector<double> torque;  ///< polygons: the torques then
+};
+
 /// Everything that evolves during a run: with the scenario it restarts the run bit for bit.
 struct SimulationState {
   long step = 0;                            ///< steps done
@@ -80,6 +93,7 @@ struct SimulationState {
   long keRisingChecks = 0;                  ///< consecutive checks with E_kin rising
   double previousKineticEnergy = 0.0;       ///< E_kin at the previous check
   FireState fire;                           ///< FIRE's state (relax.method = "fire")
+  DampingState damping;                     ///< the global damping and its last measurement
 };
 
 /// Damped molecular dynamics of one World.
@@ -126,6 +140,7 @@ class Simulation {
   void gearStep(bool predicted, bool predictNext);
   void fireStep();
   std::string abortReason(const StateCheck& check);
+  void adaptDamping();
 
   World world_;
   RelaxSettings settings_;
@@ -141,6 +156,7 @@ class Simulation {
   double previousKineticEnergy_ = 0.0;
   ContactLaw elasticLaw_;  // the law without its dashpot: FIRE minimises the elastic energy
   FireState fire_;
+  DampingState damping_;
 };
 
 }  // namespace granpile
