@@ -44,12 +44,12 @@ TEST(RestingDisk, HertzOverlapIsTwoThirdsPower) {
 }
 
 // A grain on a fixed one with a linear, undamped contact is one mode of omega^2 = k/m: the
-// adaptive damping must measure it along any motion and settle at gamma = 1.5 omega, from a
+// adaptive damping must measure it along any motion and settle at gamma = 1.75 omega, from a
 // start too low or too high.
-TEST(RestingDisk, AdaptiveDampingSettlesAtOneAndAHalfTimesTheContactFrequency) {
+TEST(RestingDisk, AdaptiveDampingSettlesAtItsFactorOfTheContactFrequency) {
   const double r = 0.75e-3, m = 6.6e-6, k = 8e3;
   const double omega = std::sqrt(k / m);
-  for (const double start : {0.9 * omega, 4.0 * omega}) {
+  for (const double start : {1.0 * omega, 4.0 * omega}) {
     World world;
     world.particles.add({0, 0}, r, m, true, 0);
     world.particles.add({0, 2 * r}, r, m, false, 1);
@@ -67,7 +67,7 @@ TEST(RestingDisk, AdaptiveDampingSettlesAtOneAndAHalfTimesTheContactFrequency) {
     Simulation sim(world, settings);
     const RelaxResult result = sim.relax();
     EXPECT_TRUE(result.converged()) << "start " << start;
-    EXPECT_NEAR(result.last.globalDamping, 1.5 * omega, 1e-6 * omega) << "start " << start;
+    EXPECT_NEAR(result.last.globalDamping, 1.75 * omega, 1e-6 * omega) << "start " << start;
   }
 }
 

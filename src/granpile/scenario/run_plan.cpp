@@ -17,7 +17,6 @@ constexpr double kDefaultDampingRatio = 0.2;
 constexpr double kStepsPerContact = 50.0;       // dt = t_c / 50
 constexpr double kGlobalDampingPerOmega = 1.5;  // measured best on the L = 100 piles
 constexpr double kRampPeriods = 0.5;            // ramp over half a period pi/omega_1
-constexpr double kDampingWindowContacts = 8.0;  // the adaptive damping measures every 8 t_c
 constexpr long kMinKeRisingChecks = 50;         // the KE-rising abort's least window
 // Newton factorises supernodally from here on. Whole runs on one thread (bench/static_sizes.sh,
 // docs/performance.md): at L = 100 (3 234 unknowns) Eigen's simplicial LDL^T took 0.033 s and
@@ -254,7 +253,8 @@ RunPlan resolveRun(const ScenarioSpec& spec) {
   }
   r.adaptiveDamping =
       r.method == RelaxMethod::Md && spec.relax.adaptiveDamping.value_or(!spec.relax.globalDamping);
-  r.dampingWindow = std::max(1L, std::lround(kDampingWindowContacts * d.contactTime / r.dt));
+  // The adaptive damping measures every radian of the slowest mode.
+  r.dampingWindow = std::max(1L, std::lround(1.0 / (d.slowestFrequency * r.dt)));
   r.rampTime = r.method != RelaxMethod::Md
                    ? 0.0  // FIRE and Newton minimise the energy under full gravity
                    : spec.gravity.rampTime.value_or(kRampPeriods * 2.0 * std::numbers::pi /

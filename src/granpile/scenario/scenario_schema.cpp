@@ -175,7 +175,7 @@ std::vector<ScenarioKey> makeKeys() {
        "-",
        {},
        "true, false if relax.global_damping is given",
-       "\"md\": after the ramp gamma follows the pile's slowest motion, 1.5 times its measured "
+       "\"md\": after the ramp gamma follows the pile's slowest motion, 1.75 times its measured "
        "frequency; false: gamma stays fixed",
        [](S& s, const V& v) { s.relax.adaptiveDamping = std::get<bool>(v); }},
       {"relax.ke_over_pe", KeyType::Number, "-", positive(), "1e-8",

@@ -27,10 +27,10 @@ constexpr double kFireAlphaShrink = 0.99;  // f_alpha
 constexpr double kFireMaxDt = 10.0;        // dt_max / dt_MD
 constexpr double kFireMinDt = 0.02;        // dt_min / dt_MD
 
-// The adaptive global damping: gamma = 1.5 omega for the measured slowest motion, the factor
-// of the derived start gamma_0 = 1.5 omega_1 (run_plan.cpp), kept within these multiples of
-// gamma_0 (a pile that falls along a negative curvature gets the lowest).
-constexpr double kDampingPerOmega = 1.5;
+// The adaptive global damping: gamma = 1.75 omega for the measured slowest motion (of 1.5, 1.75
+// and 2 the best on the L = 100 and 400 piles, docs/performance.md), kept within these multiples
+// of its start (a pile that falls along a negative curvature gets the lowest).
+constexpr double kDampingPerOmega = 1.75;
 constexpr double kLeastDamping = 0.125;
 constexpr double kMostDamping = 2.0;
 }  // namespace
@@ -269,9 +269,9 @@ std::string Simulation::abortReason(const StateCheck& c) {
 // At the first check a window after the last measurement: the Rayleigh quotient of the Hessian
 // along the displacement dx since then, omega^2 = -dx.dF / dx.M dx with dF the change of the net
 // forces (polygons: with the turns, torques and moments of inertia), and gamma halfway (in log) to
-// 1.5 omega. Over the window the fast modes average out of
-// dx, so omega is that of the slow motion that the damping must follow: at L = 1000 it falls to
-// about half of omega_1 once the pile has collapsed (docs/performance.md).
+// 1.75 omega. The window is a radian of the estimated slowest mode omega_1, over which the fast
+// modes average out of dx: omega is that of the slow motion that the damping must follow, which
+// at L = 1000 falls to about half of omega_1 once the pile has collapsed (docs/performance.md).
 void Simulation::adaptDamping() {
   const ParticleStore& p = world_.particles;
   DampingState& d = damping_;
