@@ -271,7 +271,7 @@ std::string Simulation::abortReason(const StateCheck& c) {
 // forces (polygons: with the turns, torques and moments of inertia), and gamma halfway (in log) to
 // 1.75 omega. The window is a radian of the estimated slowest mode omega_1, over which the fast
 // modes average out of dx: omega is that of the slow motion that the damping must follow, which
-// at L = 1000 falls to about half of omega_1 once the pile has collapsed (docs/performance.md).
+// at L = 1000 falls to about 0.4 omega_1 once the pile has collapsed (docs/performance.md).
 void Simulation::adaptDamping() {
   const ParticleStore& p = world_.particles;
   DampingState& d = damping_;
