@@ -92,6 +92,8 @@ const std::vector<BadScenario>& badScenarios() {
        "relax.method must be \"md\", \"fire\" or \"newton\""},
       {"adaptive damping with FIRE", "[relax]\nmethod = \"fire\"\nadaptive_damping = true\n",
        "relax.adaptive_damping = true needs relax.method = \"md\""},
+      {"adaptive damping from zero", "[relax]\nglobal_damping = 0\nadaptive_damping = true\n",
+       "needs a positive relax.global_damping to start from"},
       {"ramp with FIRE", "[relax]\nmethod = \"fire\"\n[gravity]\nramp_time = 1e-3\n",
        "gravity.ramp_time has no meaning"},
       {"bad --set value", "", "--set pile.L=2: pile.L", "--set pile.L=2"},

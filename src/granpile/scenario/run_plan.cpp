@@ -253,6 +253,12 @@ RunPlan resolveRun(const ScenarioSpec& spec) {
   }
   r.adaptiveDamping =
       r.method == RelaxMethod::Md && spec.relax.adaptiveDamping.value_or(!spec.relax.globalDamping);
+  if (r.adaptiveDamping && r.globalDamping == 0.0) {
+    check.fail("relax.adaptive_damping",
+               "= true needs a positive relax.global_damping to start from (the damping stays "
+               "within 1/8 and 2 times its start, so 0 would stay 0); give one, or leave "
+               "relax.global_damping out");
+  }
   // The adaptive damping measures every radian of the slowest mode.
   r.dampingWindow = std::max(1L, std::lround(1.0 / (d.slowestFrequency * r.dt)));
   r.rampTime = r.method != RelaxMethod::Md
