@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "granpile/io/checkpoint.hpp"
 #include "granpile/scenario/run_scenario.hpp"
 #include "granpile/scenario/scenario_parser.hpp"
 
@@ -126,6 +127,39 @@ TEST(AutomaticDamping, BeatsAFixedDampingTenTimesTooHighOrTooLow) {
     fixed.emplace_back("relax.adaptive_damping=true");
     EXPECT_LT(stepsToStatic(fixed), fixedSteps) << "adapted from gamma x " << factor;
   }
+}
+
+// The adaptive damping's state (gamma and its last measurement) goes through a checkpoint file:
+// a run stopped after gamma has changed and resumed from the file ends bit for bit like the
+// whole run.
+TEST(AutomaticDamping, ARunStoppedAfterTheDampingChangedResumesBitForBitFromItsCheckpoint) {
+  const RunPlan plan = planRun(parseScenarioText("[pile]\nL = 40\n[contact]\ne = 0.5\n", "x"));
+  const RelaxSettings& r = plan.settings;
+  Simulation whole(plan.world, r);
+  const RelaxResult full = whole.relax();
+  ASSERT_TRUE(full.converged());
+  const long cut = full.last.step / 2 / r.checkEvery * r.checkEvery;
+  ASSERT_GT(static_cast<double>(cut),
+            r.rampTime / r.dt + 3.0 * static_cast<double>(r.dampingWindow));
+
+  Simulation stopped(plan.world, r);
+  stopped.relax([&](const StateCheck& c) { return c.step < cut; });
+  ASSERT_EQ(stopped.steps(), cut);
+  const std::filesystem::path file =
+      std::filesystem::path(testing::TempDir()) / "adaptive-damping.gpck";
+  writeCheckpoint(file, Checkpoint{"x", "", {}, stopped.state()});
+  const SimulationState saved = readCheckpoint(file).state;
+  std::filesystem::remove(file);
+  EXPECT_NE(saved.damping.gamma, r.globalDamping);
+  EXPECT_GE(saved.damping.measuredAt, 0);
+
+  Simulation resumed(plan.world, r);
+  resumed.restore(saved);
+  const RelaxResult rest = resumed.relax();
+  EXPECT_EQ(rest.last.step, full.last.step);
+  EXPECT_EQ(rest.last.globalDamping, full.last.globalDamping);
+  EXPECT_EQ(resumed.world().particles.position, whole.world().particles.position);
+  EXPECT_EQ(resumed.world().particles.velocity, whole.world().particles.velocity);
 }
 
 TEST(DerivedKeRisingWindow, CoversAPeriodOfTheSlowestModeAndAtLeastFiftyChecks) {

@@ -289,10 +289,11 @@ void Simulation::adaptDamping() {
         inertia += p.inertia[i] * turn * turn;
       }
     }
-    const double least = kLeastDamping * settings_.globalDamping;
-    const double target =
-        curvature > 0.0 ? kDampingPerOmega * std::sqrt(curvature / inertia) : least;
+    // No motion since the last measurement (inertia 0): nothing to follow, gamma stays.
     if (inertia > 0.0) {
+      const double least = kLeastDamping * settings_.globalDamping;
+      const double target =
+          curvature > 0.0 ? kDampingPerOmega * std::sqrt(curvature / inertia) : least;
       d.gamma =
           std::sqrt(d.gamma * std::clamp(target, least, kMostDamping * settings_.globalDamping));
     }
