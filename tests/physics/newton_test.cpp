@@ -97,8 +97,11 @@ TEST_P(NewtonLaw, ReachesMdsStaticStateQuadraticallyAndAtAMinimum) {
                                                            "relax.ke_over_pe=1e-20"}));
     }
     const RunOutcome& md = mdOf.at(start.size);
+    // To 1e-12, not the 1e-10 of the targets: the linear solves loosen once the residual is
+    // within sqrt(10 x target) of it (newton_relax.cpp), and down to 3e-6 the steps measured
+    // below are then Newton's own.
     const RunOutcome nt = relaxPaperPile(
-        GetParam(), {start.size, start.option, "relax.residual=1e-10", "relax.method=\"newton\""});
+        GetParam(), {start.size, start.option, "relax.residual=1e-12", "relax.method=\"newton\""});
     ASSERT_TRUE(md.relax.converged()) << label;
     ASSERT_TRUE(nt.relax.converged()) << label << " " << nt.relax.reason;
     std::vector<int> coarsePiles;
@@ -108,7 +111,7 @@ TEST_P(NewtonLaw, ReachesMdsStaticStateQuadraticallyAndAtAMinimum) {
     }
     EXPECT_EQ(coarsePiles, start.coarsePiles) << label;
     EXPECT_TRUE(nt.relax.minimumVerified) << label;
-    EXPECT_LT(nt.relax.last.maxResidual, 1e-10) << label;
+    EXPECT_LT(nt.relax.last.maxResidual, 1e-12) << label;
     EXPECT_EQ(contactSet(md), contactSet(nt)) << label;
     double peak = 0.0;
     for (const Stress2& s : md.analysis.stress) peak = std::max(peak, s.zz);

@@ -295,13 +295,19 @@ RelaxResult Simulation::relaxByNewton(const CheckCallback& onCheck) {
     if (step_ >= settings_.maxSteps) return finish(RelaxEnding::StepLimit);
     ++step_;
     // Inexact Newton: the linear solve's tolerance tightens with the residual, so that the
-    // convergence stays quadratic. While contacts still open and close by the hundred, the last
-    // factorisation is too far from H for conjugate gradients (at L = 400 they failed in every
-    // iteration above a residual of 1e-2): those iterations factorise at once.
+    // convergence stays quadratic, but not beyond what reaching the target needs: the next
+    // residual is about the tolerance times this one (the new gradient is the linear system's
+    // residual to first order), so a tenth of target / residual already lands below the target.
+    // That saves the Hertz piles the conjugate gradients, or the factorisation, of a last step
+    // solved to 1e-2 of a residual of ~1e-8 (docs/performance.md). While contacts still open and
+    // close by the hundred, the last factorisation is too far from H for conjugate gradients
+    // (at L = 400 they failed in every iteration above a residual of 1e-2): those iterations
+    // factorise at once.
+    const double tolerance =
+        std::min(1e-2, std::max(1e-2 * residual, 0.1 * settings_.residual / residual));
     const Eigen::VectorXd d = solver.direction(
-        h.lower, hPattern, holding ? energy->gradient(x, neighbors_.pairs(), held) : g,
-        std::min(1e-2, 1e-2 * residual), residual < kCgResidual || factorisedExact, mass,
-        1e-6 * baseShift);
+        h.lower, hPattern, holding ? energy->gradient(x, neighbors_.pairs(), held) : g, tolerance,
+        residual < kCgResidual || factorisedExact, mass, 1e-6 * baseShift);
     const double slope = g.dot(d);
     const double reference = *std::max_element(recent.begin(), recent.end());
     double t = std::min(1.0, settings_.skin / d.cwiseAbs().maxCoeff());
