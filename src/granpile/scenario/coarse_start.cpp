@@ -57,7 +57,7 @@ class CellGrid {
       for (long x = std::max(0L, cx - 1); x <= std::min(columns_ - 1, cx + 1); ++x) {
         const auto c = static_cast<std::size_t>(z * columns_ + x);
         for (std::size_t k = first_[c]; k < first_[c + 1]; ++k) {
-          if (length(points_[order_[k]] - q) <= cell_) fn(order_[k]);
+          if (lengthSquared(points_[order_[k]] - q) <= cell_ * cell_) fn(order_[k]);
         }
       }
     }
@@ -112,9 +112,11 @@ std::vector<IndexPair> closedCounterparts(const std::vector<Vec2>& fine, const P
                                           const std::vector<Vec2>& coarse,
                                           std::span<const IndexPair> pairs,
                                           const std::vector<char>& closed, double s, double d0) {
-  std::vector<Vec2> middle(pairs.size());
+  std::vector<Vec2> middle(pairs.size()), direction(pairs.size());
   for (std::size_t k = 0; k < pairs.size(); ++k) {
     middle[k] = 0.5 * (coarse[pairs[k].i] + coarse[pairs[k].j]);
+    const Vec2 c = coarse[pairs[k].j] - coarse[pairs[k].i];
+    direction[k] = (1.0 / length(c)) * c;
   }
   const CellGrid coarseMiddles(middle, d0);
   const CellGrid finePoints(fine, kFitRadius * d0);
@@ -130,8 +132,7 @@ std::vector<IndexPair> closedCounterparts(const std::vector<Vec2>& fine, const P
       double nearest = INFINITY;
       bool counterpartClosed = false;
       coarseMiddles.near(q, [&](std::size_t k) {
-        const Vec2 c = coarse[pairs[k].j] - coarse[pairs[k].i];
-        if (std::abs(dot(along, c)) < kSameDirection * length(c)) return;
+        if (std::abs(dot(along, direction[k])) < kSameDirection) return;
         const double distance = lengthSquared(middle[k] - q);
         if (distance < nearest - kTie * d0 * d0) {
           nearest = distance;
