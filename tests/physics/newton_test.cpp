@@ -123,7 +123,7 @@ TEST_P(NewtonLaw, ReachesMdsStaticStateQuadraticallyAndAtAMinimum) {
     }
     // The order estimated from the last three residuals above round-off,
     // p = log(r3/r2)/log(r2/r1), is 2 for r_(k+1) = C r_k^2: Newton's order where the Hessian is
-    // Lipschitz (linear law, measured 1.97 to 3.9). Hertz's stiffness 1.5 k delta^(1/2) is only
+    // Lipschitz (linear law, measured 3.9 to 19). Hertz's stiffness 1.5 k delta^(1/2) is only
     // Hoelder continuous with exponent 1/2 at a contact that barely touches (at L = 100 the
     // smallest overlap is 1e-4 of the median), and the order is then 1 + 1/2 (measured 1.62
     // from the coarse start, 1.97 from the lattice).
