@@ -97,9 +97,9 @@ TEST_P(NewtonLaw, ReachesMdsStaticStateQuadraticallyAndAtAMinimum) {
                                                            "relax.ke_over_pe=1e-20"}));
     }
     const RunOutcome& md = mdOf.at(start.size);
-    // To 1e-12, not the 1e-10 of the targets: the linear solves loosen once the residual is
-    // within sqrt(10 x target) of it (newton_relax.cpp), and down to 3e-6 the steps measured
-    // below are then Newton's own.
+    // To 1e-12, not the 1e-10 of the targets: the linear solves loosen only below a residual of
+    // sqrt(10 x target) (newton_relax.cpp), 3e-6 here, so the steps whose order is measured
+    // below are solved to 1e-2 of the residual: Newton's own.
     const RunOutcome nt = relaxPaperPile(
         GetParam(), {start.size, start.option, "relax.residual=1e-12", "relax.method=\"newton\""});
     ASSERT_TRUE(md.relax.converged()) << label;

@@ -11,7 +11,8 @@
 // The linear solves reuse work near the solution, where H changes by the few contacts that opened
 // or closed: the last sparse Cholesky factorisation (sparse_cholesky.hpp: simplicial LDL^T or
 // supernodal LL^T) preconditions conjugate gradients on the new H,
-// to a tolerance that tightens with the residual (an inexact Newton method). Earlier, or when
+// to a tolerance that tightens with the residual down to what the target needs (an inexact
+// Newton method). Earlier, or when
 // they fail to converge within a few iterations, H is factorised anew, with the smallest shift
 // mu M (M the masses) that makes it positive definite where a grain has lost its contacts or
 // compressed contacts have made it indefinite.
@@ -295,14 +296,13 @@ RelaxResult Simulation::relaxByNewton(const CheckCallback& onCheck) {
     if (step_ >= settings_.maxSteps) return finish(RelaxEnding::StepLimit);
     ++step_;
     // Inexact Newton: the linear solve's tolerance tightens with the residual, so that the
-    // convergence stays quadratic, but not beyond what reaching the target needs: the next
-    // residual is about the tolerance times this one (the new gradient is the linear system's
-    // residual to first order), so a tenth of target / residual already lands below the target.
-    // That saves the Hertz piles the conjugate gradients, or the factorisation, of a last step
-    // solved to 1e-2 of a residual of ~1e-8 (docs/performance.md). While contacts still open and
-    // close by the hundred, the last factorisation is too far from H for conjugate gradients
-    // (at L = 400 they failed in every iteration above a residual of 1e-2): those iterations
-    // factorise at once.
+    // convergence stays quadratic, but no further than the target needs: the new gradient is the
+    // linear system's residual to first order, so a tenth of target / residual already lands
+    // below the target (the Hertz piles save the last step's factorisation or conjugate
+    // gradients, and L = 3000 no longer stalls near 1e-5: docs/performance.md). While contacts
+    // still open and close by the hundred, the last factorisation is too far from H for
+    // conjugate gradients (at L = 400 they failed in every iteration above a residual of 1e-2):
+    // those iterations factorise at once.
     const double tolerance =
         std::min(1e-2, std::max(1e-2 * residual, 0.1 * settings_.residual / residual));
     const Eigen::VectorXd d = solver.direction(
