@@ -168,7 +168,6 @@ std::vector<CoarsePileSolve> startFromSmallerPile(RunPlan& plan, const CoarseChe
       std::min(kMaxCoarseOverlap, s * s * plan.derived.designOverlap / plan.pile.diameter);
   RunPlan coarse = planRun(spec);
   coarse.settings.residual = std::max(coarse.settings.residual, kCoarseResidual);
-  coarse.settings.newtonVerifyMinimum = false;
   const std::vector<Vec2> lattice = coarse.world.particles.position;  // before its own start
   std::vector<CoarsePileSolve> solves = startFromSmallerPile(coarse, onCheck);
 

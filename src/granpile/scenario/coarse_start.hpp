@@ -8,9 +8,6 @@
 /// kSmallestCoarsePile), its displacements are scaled and interpolated onto pile L, and Newton
 /// starts there, knowing which contacts pile L/2 predicts closed.
 ///
-/// A smaller pile's state only starts the next one, so its minimum is not checked (one
-/// factorisation fewer per smaller pile); pile L's is.
-///
 /// Which contacts open depends on the size through (design overlap / d0) L^2 (docs/physics.md):
 /// each smaller pile takes s^2 times the design overlap of the pile above it, up to
 /// 1e-2 d0, so that its open regions are those of pile L.

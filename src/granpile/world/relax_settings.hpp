@@ -43,9 +43,6 @@ struct RelaxSettings {
   /// first step may hold closed (world/newton_relax.cpp; empty: none).
   std::vector<IndexPair> newtonClosedAtStart;
   CholeskyKind cholesky = CholeskyKind::Simplicial;  ///< Newton's factorisation
-  /// Newton: at the end, factorise H to check that the state is a minimum and leave a saddle
-  /// (off for a smaller pile whose state only starts the next: scenario/coarse_start.hpp).
-  bool newtonVerifyMinimum = true;
 };
 
 }  // namespace granpile
