@@ -183,6 +183,38 @@ INSTANTIATE_TEST_SUITE_P(Factorisations, NewtonSaddle,
                                                                          : "supernodal";
                          });
 
+// The disk balanced on a fixed one again, now between two fixed disks at its height that it
+// touches at zero overlap. Rolling sideways closes one of them, so the balance is stable, but
+// the Hessian of the closed contact alone has the rolling mode's negative curvature, -f/r: the
+// escape finds no step that lowers the energy, and the run ends at once (the same state would
+// give the same direction again), static, not verified, with the reason.
+TEST(NewtonEscape, EndsAtOnceWhereNoStepAlongTheNegativeCurvatureLowersTheEnergy) {
+  World world;
+  const double r = 0.75e-3, d = 2 * r, m = 6.6e-6, k = 4.0;
+  const double z = d - m * 9.81 / k;  // f = k delta = m g: static from the start
+  world.particles.add({0, 0}, r, m, true, 0);
+  world.particles.add({-d, z}, r, m, true, 1);
+  world.particles.add({d, z}, r, m, true, 1);
+  world.particles.add({0, z}, r, m, false, 1);
+  world.law = LinearLaw({k, 0.0});
+  world.gravity = 9.81;
+  RelaxSettings settings;
+  settings.method = RelaxMethod::Newton;
+  settings.dt = 1e-6;
+  settings.residual = 1e-10;
+  settings.skin = 0.5 * r;
+  settings.maxSteps = 200;
+  Simulation sim(world, settings);
+  const RelaxResult result = sim.relax();
+  EXPECT_EQ(result.ending, RelaxEnding::Aborted);
+  EXPECT_NE(result.reason.find("not a verified minimum"), std::string::npos) << result.reason;
+  EXPECT_FALSE(result.minimumVerified);
+  EXPECT_EQ(result.negativeCurvatureEscapes, 1);
+  EXPECT_LT(result.last.maxResidual, settings.residual);
+  EXPECT_EQ(sim.world().particles.position[3].x, 0.0);  // still balanced
+  EXPECT_EQ(sim.contacts().size(), 1u);
+}
+
 // An estimate that left a gap where it expects a contact: a disk held just above the groove of
 // two fixed ones. With no contact closed its Hessian is zero (not positive definite), so the
 // first step holds the expected contacts closed and lands next to the static state, where

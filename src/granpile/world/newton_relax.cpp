@@ -24,7 +24,8 @@
 // At the end H itself must factorise as positive definite (Sylvester's inertia: a true
 // minimum). Otherwise the state is a saddle: inverse iteration on
 // (H + sigma M)^-1 M finds the direction of most negative curvature, a line search along it
-// lowers Pi, and the minimisation starts again.
+// lowers Pi, and the minimisation starts again. Where no step along it lowers Pi the run ends,
+// static but not verified.
 
 #include <Eigen/IterativeLinearSolvers>
 #include <algorithm>
@@ -288,9 +289,18 @@ RelaxResult Simulation::relaxByNewton(const CheckCallback& onCheck) {
           }
         }
       }
-      if (!escaped) moveTo(x);
-      recent.assign(1, pi);
       ++result.negativeCurvatureEscapes;
+      if (!escaped) {
+        // The same state would give the same direction again. Contacts at zero overlap that close
+        // along it can hold such a state (a minimum of Pi, though not of the closed contacts'
+        // energy): which one it is, the inertia of H does not tell.
+        moveTo(x);
+        result.reason =
+            "the Newton iteration is static, but its Hessian is not positive definite and no step "
+            "along the most negative curvature lowers the energy: not a verified minimum";
+        return finish(RelaxEnding::Aborted);
+      }
+      recent.assign(1, pi);
       continue;
     }
     if (step_ >= settings_.maxSteps) return finish(RelaxEnding::StepLimit);
