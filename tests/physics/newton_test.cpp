@@ -141,29 +141,43 @@ TEST_P(NewtonLaw, ReachesMdsStaticStateQuadraticallyAndAtAMinimum) {
 
 INSTANTIATE_TEST_SUITE_P(Laws, NewtonLaw, testing::Values("linear", "hertz"));
 
-// With either factorisation, which must each see the saddle's negative curvature.
-class NewtonSaddle : public testing::TestWithParam<CholeskyKind> {};
+// A disk (index 3) balanced on top of a fixed one (index 0), with two more fixed disks at
+// (+-d, `sideHeight`); linear contacts soft enough (overlap 1 % of d) to keep it on the fixed disk
+// as it rolls, and the force m g on it from the start.
+constexpr double kRadius = 0.75e-3, kDiameter = 2 * kRadius, kMass = 6.6e-6, kStiffness = 4.0;
+constexpr double kBalancedHeight = kDiameter - kMass * 9.81 / kStiffness;
 
-TEST_P(NewtonSaddle, LeavesASaddleForAMinimum) {
-  // A disk balanced on top of a fixed one is in equilibrium, but a saddle of the energy: rolling
-  // sideways lowers it, and it rolls about 7 degrees down the fixed disk onto one of two more at
-  // (+-d, d/2). Soft contacts (overlap 1 % of d) keep it on the fixed disk as it rolls.
+World balancedDisk(double sideHeight) {
   World world;
-  const double r = 0.75e-3, d = 2 * r, m = 6.6e-6, k = 4.0;
-  world.particles.add({-d, 0.5 * d}, r, m, true, 0);
-  world.particles.add({0, 0}, r, m, true, 0);
-  world.particles.add({d, 0.5 * d}, r, m, true, 0);
-  world.particles.add({0, d - m * 9.81 / k}, r, m, false, 1);  // balanced on the middle disk
-  world.law = LinearLaw({k, 0.0});
+  world.particles.add({0, 0}, kRadius, kMass, true, 0);
+  world.particles.add({-kDiameter, sideHeight}, kRadius, kMass, true, 0);
+  world.particles.add({kDiameter, sideHeight}, kRadius, kMass, true, 0);
+  world.particles.add({0, kBalancedHeight}, kRadius, kMass, false, 1);
+  world.law = LinearLaw({kStiffness, 0.0});
   world.gravity = 9.81;
+  return world;
+}
+
+RelaxSettings smallNewtonSettings() {
   RelaxSettings settings;
   settings.method = RelaxMethod::Newton;
   settings.dt = 1e-6;
   settings.residual = 1e-10;
-  settings.skin = 0.5 * r;
+  settings.skin = 0.5 * kRadius;
   settings.maxSteps = 200;
+  return settings;
+}
+
+// With either factorisation, which must each see the saddle's negative curvature.
+class NewtonSaddle : public testing::TestWithParam<CholeskyKind> {};
+
+TEST_P(NewtonSaddle, LeavesASaddleForAMinimum) {
+  // The balanced disk is in equilibrium, but a saddle of the energy: rolling sideways lowers it,
+  // and it rolls about 7 degrees down the fixed disk onto one of the two at (+-d, d/2).
+  const double d = kDiameter;
+  RelaxSettings settings = smallNewtonSettings();
   settings.cholesky = GetParam();
-  Simulation sim(world, settings);
+  Simulation sim(balancedDisk(0.5 * d), settings);
   const double before = sim.world().particles.position[3].z;
   const RelaxResult result = sim.relax();
   ASSERT_TRUE(result.converged()) << result.reason;
@@ -183,27 +197,26 @@ INSTANTIATE_TEST_SUITE_P(Factorisations, NewtonSaddle,
                                                                          : "supernodal";
                          });
 
-// The disk balanced on a fixed one again, now between two fixed disks at its height that it
-// touches at zero overlap. Rolling sideways closes one of them, so the balance is stable, but
-// the Hessian of the closed contact alone has the rolling mode's negative curvature, -f/r: the
-// escape finds no step that lowers the energy, and the run ends at once (the same state would
-// give the same direction again), static, not verified, with the reason.
+// The balanced disk again, now between two fixed disks at its height that it touches at zero
+// overlap. Rolling sideways closes one of them, so the balance is stable (the energy rises both
+// ways), but the Hessian of the closed contact alone has the rolling mode's negative curvature,
+// -f/r: the escape finds no step that lowers the energy, and the run ends at once (the same
+// state would give the same direction again), static, not verified, with the reason.
 TEST(NewtonEscape, EndsAtOnceWhereNoStepAlongTheNegativeCurvatureLowersTheEnergy) {
-  World world;
-  const double r = 0.75e-3, d = 2 * r, m = 6.6e-6, k = 4.0;
-  const double z = d - m * 9.81 / k;  // f = k delta = m g: static from the start
-  world.particles.add({0, 0}, r, m, true, 0);
-  world.particles.add({-d, z}, r, m, true, 1);
-  world.particles.add({d, z}, r, m, true, 1);
-  world.particles.add({0, z}, r, m, false, 1);
-  world.law = LinearLaw({k, 0.0});
-  world.gravity = 9.81;
-  RelaxSettings settings;
-  settings.method = RelaxMethod::Newton;
-  settings.dt = 1e-6;
-  settings.residual = 1e-10;
-  settings.skin = 0.5 * r;
-  settings.maxSteps = 200;
+  const World world = balancedDisk(kBalancedHeight);
+  const RelaxSettings settings = smallNewtonSettings();
+  VerletList list(settings.skin);
+  list.update(world.particles);
+  const PileEnergy energy(world.particles, world.law, world.gravity);
+  const Eigen::VectorXd balanced = Eigen::VectorXd::Zero(energy.dofs());
+  for (const double step : {1e-9, 1e-7, 1e-5}) {  // m, sideways
+    for (const double sign : {1.0, -1.0}) {
+      Eigen::VectorXd rolled = balanced;
+      rolled[0] = sign * step;
+      EXPECT_GT(energy.energy(rolled, list.pairs()), energy.energy(balanced, list.pairs()))
+          << sign * step;
+    }
+  }
   Simulation sim(world, settings);
   const RelaxResult result = sim.relax();
   EXPECT_EQ(result.ending, RelaxEnding::Aborted);
