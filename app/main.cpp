@@ -20,6 +20,7 @@
 #include "granpile/scenario/run_scenario.hpp"
 #include "granpile/scenario/scenario_parser.hpp"
 #include "granpile/scenario/scenario_schema.hpp"
+#include "granpile/world/blas_setup.hpp"
 #include "progress.hpp"
 #include "python_runner.hpp"
 
@@ -202,6 +203,8 @@ int main(int argc, char** argv) {
   // peak memory (docs/performance.md).
   mallopt(M_MMAP_THRESHOLD, 32 << 20);
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  // Before anything runs, so that no BLAS worker thread spins beside granpile's own.
+  granpile::setUpBlas();
   CLI::App app{"granpile: static granular piles in 2D by discrete-element simulation"};
   app.require_subcommand(1);
   app.set_version_flag("--version", GRANPILE_VERSION);

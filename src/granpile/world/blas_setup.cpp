@@ -47,6 +47,11 @@ BlasSetup setUp() {
     unsetenv("OPENBLAS_CORETYPE");
   }
   if (const auto setThreads = lookUp<void(int)>("openblas_set_num_threads")) setThreads(1);
+  // The pthreads build starts its worker threads when it is loaded, and each one spins on
+  // sched_yield for about 0.13 s of CPU time before it sleeps (measured): a third of an L = 100
+  // Newton run's samples, on the cores granpile's own threads need. With one thread per call
+  // they never get work, so they are stopped.
+  if (const auto stopWorkers = lookUp<void()>("blas_thread_shutdown_")) stopWorkers();
   // Debian's single-threaded OpenBLAS (openblas_get_parallel() = 0) races when two threads call
   // dsyrk or dtrsm at once (wrong results in about 1 call in 30, measured); its pthreads and
   // OpenMP builds lock.
