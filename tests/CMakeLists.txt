@@ -10,6 +10,7 @@ add_executable(granpile_tests
   unit/scenario/scenario_errors_test.cpp
   unit/scenario/fuzz_corpus_test.cpp
   unit/scenario/coarse_start_test.cpp
+  unit/scenario/run_outputs_test.cpp
   unit/analysis/stress_test.cpp
   unit/world/sparse_cholesky_test.cpp
   physics/collision_test.cpp

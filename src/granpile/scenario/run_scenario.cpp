@@ -4,7 +4,13 @@
 
 #include <algorithm>
 #include <chrono>
+#include <exception>
+#include <functional>
+#include <string>
+#include <utility>
+#include <vector>
 
+#include "granpile/core/parallel.hpp"
 #include "granpile/io/atomic_file.hpp"
 #include "granpile/io/csv_tables.hpp"
 #include "granpile/io/vtk_files.hpp"
@@ -187,13 +193,31 @@ nlohmann::json summaryJson(const RunOutcome& o) {
 
 void writeRunOutputs(const std::filesystem::path& dir, const RunOutcome& o) {
   std::filesystem::create_directories(dir);
-  writeFileAtomically(dir / "particles.csv", particlesCsv(o.particles, o.analysis));
-  writeFileAtomically(dir / "contacts.csv", contactsCsv(o.contacts));
-  writeFileAtomically(dir / "rows.csv", rowsCsv(o.particles, o.analysis));
-  writeFileAtomically(dir / "particles.vtu", particlesVtu(o.particles, o.analysis));
-  writeFileAtomically(dir / "contacts.vtu", contactsVtu(o.particles, o.contacts));
+  using Text = std::function<std::string()>;
+  std::vector<std::pair<const char*, Text>> files = {
+      {"particles.csv", [&] { return particlesCsv(o.particles, o.analysis); }},
+      {"contacts.csv", [&] { return contactsCsv(o.contacts); }},
+      {"rows.csv", [&] { return rowsCsv(o.particles, o.analysis); }},
+      {"particles.vtu", [&] { return particlesVtu(o.particles, o.analysis); }},
+      {"contacts.vtu", [&] { return contactsVtu(o.particles, o.contacts); }},
+  };
   if (!o.particles.shapes.empty()) {
-    writeFileAtomically(dir / "polygons.vtu", polygonsVtu(o.particles, o.analysis));
+    files.emplace_back("polygons.vtu", [&] { return polygonsVtu(o.particles, o.analysis); });
+  }
+  // Formatting the numbers is most of the time (L = 1000: 1.3 s for 115 MB on one thread), and
+  // the files are independent: one per thread. An exception may not leave an OpenMP thread, so
+  // each task keeps its own, and the first one is rethrown.
+  std::vector<std::exception_ptr> failures(files.size());
+  parallelTasks(static_cast<int>(files.size()), [&](int k) {
+    const auto& [name, text] = files[static_cast<std::size_t>(k)];
+    try {
+      writeFileAtomically(dir / name, text());
+    } catch (...) {
+      failures[static_cast<std::size_t>(k)] = std::current_exception();
+    }
+  });
+  for (const std::exception_ptr& failure : failures) {
+    if (failure) std::rethrow_exception(failure);
   }
   // Last: a summary.json next to the CSVs says the set is complete.
   writeFileAtomically(dir / "summary.json", summaryJson(o).dump(2) + "\n");
