@@ -25,7 +25,7 @@ RunOutcome smallPolygonRun() {
 }
 
 fs::path freshFolder(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("granpile-run-outputs-" + name);
+  fs::path dir = fs::temp_directory_path() / ("granpile-run-outputs-" + name);
   fs::remove_all(dir);
   return dir;
 }
