@@ -147,9 +147,10 @@ std::vector<IndexPair> closedCounterparts(const std::vector<Vec2>& fine, const P
   return expected;
 }
 
-}  // namespace
-
-std::vector<CoarsePileSolve> startFromSmallerPile(RunPlan& plan, const CoarseCheck& onCheck) {
+// startFromSmallerPile, whose pile L/2 checks its minimum when `checkMinimum` (pile L's own start
+// must be a verified minimum; the smaller piles below it only start the next one).
+std::vector<CoarsePileSolve> startFrom(RunPlan& plan, const CoarseCheck& onCheck,
+                                       bool checkMinimum) {
   const int coarseL = plan.pile.bottomCount / 2;
   if (plan.settings.method != RelaxMethod::Newton || !plan.spec.relax.coarseStart ||
       plan.pile.polygon || coarseL < kSmallestCoarsePile) {
@@ -168,8 +169,9 @@ std::vector<CoarsePileSolve> startFromSmallerPile(RunPlan& plan, const CoarseChe
       std::min(kMaxCoarseOverlap, s * s * plan.derived.designOverlap / plan.pile.diameter);
   RunPlan coarse = planRun(spec);
   coarse.settings.residual = std::max(coarse.settings.residual, kCoarseResidual);
+  coarse.settings.newtonVerifyMinimum = checkMinimum;
   const std::vector<Vec2> lattice = coarse.world.particles.position;  // before its own start
-  std::vector<CoarsePileSolve> solves = startFromSmallerPile(coarse, onCheck);
+  std::vector<CoarsePileSolve> solves = startFrom(coarse, onCheck, false);
 
   const auto start = std::chrono::steady_clock::now();
   Simulation sim(coarse.world, coarse.settings);
@@ -182,6 +184,7 @@ std::vector<CoarsePileSolve> startFromSmallerPile(RunPlan& plan, const CoarseChe
   solve.factorisations = relaxed.factorisations;
   solve.converged = relaxed.converged();
   solve.heldAtStart = relaxed.heldAtStart;
+  solve.minimumVerified = relaxed.minimumVerified;
   if (solve.converged) {
     std::vector<Vec2> u(lattice.size());
     for (std::size_t i = 0; i < u.size(); ++i) {
@@ -208,6 +211,12 @@ std::vector<CoarsePileSolve> startFromSmallerPile(RunPlan& plan, const CoarseChe
   }
   solve.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return solves;
+}
+
+}  // namespace
+
+std::vector<CoarsePileSolve> startFromSmallerPile(RunPlan& plan, const CoarseCheck& onCheck) {
+  return startFrom(plan, onCheck, true);
 }
 
 }  // namespace granpile

@@ -12,6 +12,11 @@
 /// each smaller pile takes s^2 times the design overlap of the pile above it, up to
 /// 1e-2 d0, so that its open regions are those of pile L.
 ///
+/// Pile L/2 ends at a verified minimum, as pile L does (world/newton_relax.cpp): pile L never
+/// starts from a saddle. The piles below it skip that check and its saddle escapes, since their
+/// states only start the next smaller pile (at L = 3000 the escapes and re-convergences of piles
+/// 375 to 1500 had been 160 of the 267 s of the smaller piles: docs/performance.md).
+///
 /// Newton's iterations are spent finding which contacts open and close; from this estimate
 /// fewer are needed (at L = 400: 7 instead of 13 for the linear law, 8 instead of 24 for Hertz;
 /// at L = 1000 18-25 instead of a crawl of 52-57; docs/performance.md).
@@ -29,13 +34,14 @@ inline constexpr int kSmallestCoarsePile = 25;
 
 /// One smaller pile solved for the start.
 struct CoarsePileSolve {
-  int bottomCount = 0;       ///< its L
-  double maxOverlap = 0.0;   ///< its design overlap, in d0 (contact.max_overlap)
-  long iterations = 0;       ///< Newton iterations
-  long factorisations = 0;   ///< sparse factorisations
-  bool converged = false;    ///< reached the residual (otherwise the lattice start stands)
-  bool heldAtStart = false;  ///< its first Newton step held contacts closed (RelaxResult)
-  double seconds = 0.0;      ///< wall time of its own solve and interpolation
+  int bottomCount = 0;           ///< its L
+  double maxOverlap = 0.0;       ///< its design overlap, in d0 (contact.max_overlap)
+  long iterations = 0;           ///< Newton iterations
+  long factorisations = 0;       ///< sparse factorisations
+  bool converged = false;        ///< reached the residual (otherwise the lattice start stands)
+  bool heldAtStart = false;      ///< its first Newton step held contacts closed (RelaxResult)
+  bool minimumVerified = false;  ///< its end is a verified minimum (only pile L/2 is checked)
+  double seconds = 0.0;          ///< wall time of its own solve and interpolation
 };
 
 /// Called after every Newton iteration of a smaller pile with its L; returning false stops that

@@ -54,6 +54,7 @@ nlohmann::json coarsePilesJson(const std::vector<CoarsePileSolve>& solves) {
                     {"factorisations", s.factorisations},
                     {"converged", s.converged},
                     {"held_at_start", s.heldAtStart},
+                    {"minimum_verified", s.minimumVerified},
                     {"seconds", s.seconds}});
   }
   return list;

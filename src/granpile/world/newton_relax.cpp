@@ -259,6 +259,7 @@ RelaxResult Simulation::relaxByNewton(const CheckCallback& onCheck) {
     const HeldPairs held{heldMask, touching};
     if (holding) assemble(x, held);
     if (residual < settings_.residual) {
+      if (!settings_.newtonVerifyMinimum) return finish(RelaxEnding::Static);
       if (solver.factorise(h.lower, hPattern)) {
         result.minimumVerified = true;
         return finish(RelaxEnding::Static);

@@ -43,6 +43,9 @@ struct RelaxSettings {
   /// first step may hold closed (world/newton_relax.cpp; empty: none).
   std::vector<IndexPair> newtonClosedAtStart;
   CholeskyKind cholesky = CholeskyKind::Simplicial;  ///< Newton's factorisation
+  /// Newton: at the end, factorise H to check that the state is a minimum, and leave a saddle.
+  /// Off only for the smaller piles of a coarse start below pile L/2 (scenario/coarse_start.hpp).
+  bool newtonVerifyMinimum = true;
 };
 
 }  // namespace granpile

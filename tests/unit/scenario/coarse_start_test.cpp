@@ -61,6 +61,11 @@ TEST_P(CoarseStart, EstimatesTheStaticStateFromThePileOfHalfTheSize) {
     for (const CoarsePileSolve& c : solves) {
       EXPECT_EQ(c.heldAtStart, c.bottomCount == solves.front().bottomCount) << c.bottomCount;
     }
+    // Pile L/2 ends at a verified minimum (pile L starts from no saddle); the piles below it
+    // are not checked.
+    for (const CoarsePileSolve& c : solves) {
+      EXPECT_EQ(c.minimumVerified, c.bottomCount == bottomCount / 2) << c.bottomCount;
+    }
     // Each smaller pile keeps (design overlap / d0) L^2, up to an overlap of 1e-2 d0.
     for (const CoarsePileSolve& c : solves) {
       const double ratio = static_cast<double>(bottomCount) / c.bottomCount;
