@@ -15,7 +15,7 @@
 /// Pile L/2 ends at a verified minimum, as pile L does (world/newton_relax.cpp): pile L never
 /// starts from a saddle. The piles below it skip that check and its saddle escapes, since their
 /// states only start the next smaller pile (at L = 3000 the escapes and re-convergences of piles
-/// 375 to 1500 had been 160 of the 267 s of the smaller piles: docs/performance.md).
+/// 375 to 1500 had been about 150 of the 267 s of the smaller piles: docs/performance.md).
 ///
 /// Newton's iterations are spent finding which contacts open and close; from this estimate
 /// fewer are needed (at L = 400: 7 instead of 13 for the linear law, 8 instead of 24 for Hertz;

@@ -22,10 +22,10 @@
 // Hessian is not positive definite (scenario/coarse_start.hpp).
 //
 // At the end H itself must factorise as positive definite (Sylvester's inertia: a true
-// minimum). Otherwise the state is a saddle: inverse iteration on
-// (H + sigma M)^-1 M finds the direction of most negative curvature, a line search along it
-// lowers Pi, and the minimisation starts again. Where no step along it lowers Pi the run ends,
-// static but not verified.
+// minimum; not checked for the smaller piles below L/2 of a coarse start, RelaxSettings). Otherwise
+// the state is a saddle: inverse iteration on (H + sigma M)^-1 M finds the direction of most
+// negative curvature, a line search along it lowers Pi, and the minimisation starts again. Where no
+// step along it lowers Pi the run ends, static but not verified.
 
 #include <Eigen/IterativeLinearSolvers>
 #include <algorithm>
