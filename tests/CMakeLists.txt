@@ -10,7 +10,6 @@ add_executable(granpile_tests
   unit/scenario/scenario_errors_test.cpp
   unit/scenario/fuzz_corpus_test.cpp
   unit/scenario/coarse_start_test.cpp
-  unit/scenario/run_outputs_test.cpp
   unit/analysis/stress_test.cpp
   unit/world/sparse_cholesky_test.cpp
   physics/collision_test.cpp
@@ -23,6 +22,7 @@ add_executable(granpile_tests
   cli/cli_test.cpp
   cli/bad_scenarios_test.cpp
   cli/restart_test.cpp
+  cli/run_outputs_test.cpp
 )
 target_link_libraries(granpile_tests PRIVATE granpile::core GTest::gtest_main GTest::gmock)
 target_compile_definitions(granpile_tests PRIVATE
