@@ -1,11 +1,15 @@
 // Benchmarks on the paper's pile, built by the same scenario code as the CLI and the tests.
 //   gearStep/<law>/L               steps/s and particle-steps/s of the MD step, mid-relaxation
+//   gearSpeedup/<law>/L            the MD step's speed-up on 2 threads against 1, in one process
 //   timeToStatic/<law>_<method>/L  wall time from rest to a residual of 1e-6 (MD, FIRE) or 1e-10
 //                                 (Newton)
 //   factorise/<kind>/L             Newton's sparse Cholesky factorisation of the pile's Hessian
 
 #include <benchmark/benchmark.h>
+#include <omp.h>
 
+#include <algorithm>
+#include <chrono>
 #include <string>
 #include <vector>
 
@@ -48,6 +52,38 @@ void gearStep(benchmark::State& state, const std::string& law) {
       benchmark::Counter(steps, benchmark::Counter::kIsIterationInvariantRate);
   state.counters["particle_steps_per_s"] =
       benchmark::Counter(n * steps, benchmark::Counter::kIsIterationInvariantRate);
+}
+
+// The host's speed drifts by up to 1.5x within minutes (docs/performance.md), more than the
+// speed-up's own spread, so separate one- and two-thread runs cannot resolve it. Here each
+// iteration runs kSteps steps on one thread and kSteps on two, back to back, in alternating
+// order; the speed-up is the median of the pairs' ratios.
+void gearSpeedup(benchmark::State& state, const std::string& law) {
+  constexpr long kSteps = 20;
+  const RunPlan plan = paperPlan(law, state.range(0));
+  Simulation sim(plan.world, plan.settings);
+  sim.advance(500);  // past the start, contacts closing
+  const int threadsBefore = omp_get_max_threads();
+  const auto secondsOn = [&](int threads) {
+    omp_set_num_threads(threads);
+    const auto start = std::chrono::steady_clock::now();
+    sim.advance(kSteps);
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  std::vector<double> ratios;
+  bool oneFirst = true;
+  for (auto _ : state) {
+    const double first = secondsOn(oneFirst ? 1 : 2);
+    const double second = secondsOn(oneFirst ? 2 : 1);
+    ratios.push_back(oneFirst ? first / second : second / first);
+    oneFirst = !oneFirst;
+  }
+  omp_set_num_threads(threadsBefore);
+  std::sort(ratios.begin(), ratios.end());
+  state.counters["pairs"] = static_cast<double>(ratios.size());
+  state.counters["speedup"] = ratios.empty() ? 0.0 : ratios[ratios.size() / 2];
+  state.counters["speedup_q1"] = ratios.empty() ? 0.0 : ratios[ratios.size() / 4];
+  state.counters["speedup_q3"] = ratios.empty() ? 0.0 : ratios[3 * ratios.size() / 4];
 }
 
 // To a residual of 1e-6 of a grain's weight, where the stresses have settled (Newton: 1e-10).
@@ -106,6 +142,11 @@ BENCHMARK_CAPTURE(gearStep, hertz, "hertz")
     ->Arg(400)
     ->Arg(1000)
     ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(gearSpeedup, linear, "linear")
+    ->Arg(400)
+    ->Arg(1000)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(gearSpeedup, hertz, "hertz")->Arg(400)->Arg(1000)->Unit(benchmark::kMillisecond);
 
 // Polygon contacts cost far more than disk contacts: the 12-gon pile at the sizes that fit a
 // quick run.
