@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <stdexcept>
 #include <type_traits>
 
@@ -120,23 +121,46 @@ Eigen::VectorXd PileEnergy::gradient(const Eigen::VectorXd& u, std::span<const I
 }
 
 HessianPattern PileEnergy::hessianPattern(std::span<const IndexPair> pairs) const {
-  std::vector<Eigen::Triplet<double>> entries;
-  for (Eigen::Index k = 0; k < dofs(); k += 2) {
-    entries.emplace_back(k, k, 0.0);
-    entries.emplace_back(k + 1, k, 0.0);
-    entries.emplace_back(k + 1, k + 1, 0.0);
+  // Written in compressed form at once: a triplet list and setFromTriplets took three times the
+  // matrix's memory (920 MB at L = 3000, while the last factor was still held). Grain k's two
+  // columns hold its own block, then the blocks of its partners with higher unknowns, ascending.
+  const std::size_t grains = mobile_.size();
+  std::vector<int> firstPartner(grains + 1, 0);
+  for (const IndexPair pair : pairs) {
+    const long ui = unknown_[pair.i], uj = unknown_[pair.j];
+    if (ui >= 0 && uj >= 0) ++firstPartner[static_cast<std::size_t>(std::min(ui, uj) / 2) + 1];
   }
+  std::partial_sum(firstPartner.begin(), firstPartner.end(), firstPartner.begin());
+  std::vector<int> partners(static_cast<std::size_t>(firstPartner.back()));
+  std::vector<int> next(firstPartner.begin(), firstPartner.end() - 1);
   for (const IndexPair pair : pairs) {
     const long ui = unknown_[pair.i], uj = unknown_[pair.j];
     if (ui < 0 || uj < 0) continue;
-    for (int a = 0; a < 2; ++a) {
-      for (int c = 0; c < 2; ++c)
-        entries.emplace_back(std::max(ui, uj) + a, std::min(ui, uj) + c, 0.0);
-    }
+    partners[next[static_cast<std::size_t>(std::min(ui, uj) / 2)]++] =
+        static_cast<int>(std::max(ui, uj) / 2);
   }
   HessianPattern h;
   h.lower.resize(dofs(), dofs());
-  h.lower.setFromTriplets(entries.begin(), entries.end());
+  h.lower.resizeNonZeros(static_cast<Eigen::Index>(3 * grains + 4 * partners.size()));
+  int* outer = h.lower.outerIndexPtr();
+  int* inner = h.lower.innerIndexPtr();
+  int entry = 0;
+  for (std::size_t k = 0; k < grains; ++k) {
+    const auto begin = partners.begin() + firstPartner[k];
+    const auto end = partners.begin() + firstPartner[k + 1];
+    std::sort(begin, end);
+    const int self = static_cast<int>(2 * k);
+    for (int column = self; column < self + 2; ++column) {
+      outer[column] = entry;
+      for (int row = column; row < self + 2; ++row) inner[entry++] = row;
+      for (auto partner = begin; partner != end; ++partner) {
+        inner[entry++] = 2 * *partner;
+        inner[entry++] = 2 * *partner + 1;
+      }
+    }
+  }
+  outer[dofs()] = entry;
+  std::fill(h.lower.valuePtr(), h.lower.valuePtr() + entry, 0.0);
   const auto slot = [&](long row, long col) {
     const int* begin = h.lower.innerIndexPtr() + h.lower.outerIndexPtr()[col];
     const int* end = h.lower.innerIndexPtr() + h.lower.outerIndexPtr()[col + 1];

@@ -73,15 +73,9 @@ struct SupernodalHalves::Half {
     c.method[0].ordering = CHOLMOD_NATURAL;  // the order given is already AMD's
     c.postorder = 0;                         // which would mix interior and separator
     c.supernodal = CHOLMOD_SUPERNODAL;
-    // Columns merged into larger supernodes than CHOLMOD's default (4, 16, 48 columns, at most
-    // 80, 10, 5 % added zeros) let BLAS work on bigger blocks: the factorisation took 0.118 s
-    // instead of 0.173 s on the L = 400 Hessian, 1.02 s instead of 1.35 s on the L = 1000 one.
-    c.nrelax[0] = 16;
-    c.nrelax[1] = 64;
-    c.nrelax[2] = 256;
-    c.zrelax[0] = 0.8;
-    c.zrelax[1] = 0.3;
-    c.zrelax[2] = 0.1;
+    // CHOLMOD's own supernode amalgamation (4, 16, 48 columns; at most 80, 10, 5 % added zeros):
+    // larger supernodes had paid with OpenBLAS's SSE3 kernels, but with its AVX-512 ones they
+    // gain nothing from L = 1000 on and hold 1.4 GiB more at L = 3000 (docs/performance.md).
     c.quick_return_if_not_posdef = 1;
     c.print = 0;  // a matrix that is not positive definite is an answer here, not an error
   }
