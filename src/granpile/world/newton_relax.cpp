@@ -56,12 +56,6 @@ constexpr int kMaxEscapes = 20;               // saddles left before the run giv
 constexpr double kWarmStartResidual = 1e-3;   // the linear warm start stops here
 constexpr double kTouchingGap = 1e-6;         // gaps below this fraction of the skin: touching
 
-SparseMatrix shifted(const SparseMatrix& h, const Eigen::VectorXd& mass, double mu) {
-  SparseMatrix a = h;  // the pattern holds the whole diagonal (PileEnergy::hessianPattern)
-  a.diagonal() += mu * mass;
-  return a;
-}
-
 // Eigen's preconditioner interface around a factorisation made for an earlier Hessian.
 class EarlierFactorisation {
  public:
@@ -101,13 +95,23 @@ class DirectionSolver {
     valid_ = f_.factorise(a);
     return valid_;
   }
+  // True when H + mu M is positive definite. It is formed in H's own storage (a copy held 270 MB
+  // more at L = 3000), and H's diagonal is put back bit for bit after.
+  bool factoriseShifted(SparseMatrix& h, const Eigen::VectorXd& mass, double mu, long patternId) {
+    if (mu == 0.0) return factorise(h, patternId);
+    const Eigen::VectorXd diagonal = h.diagonal();  // the pattern holds the whole diagonal
+    h.diagonal() += mu * mass;
+    const bool definite = factorise(h, patternId);
+    h.diagonal() = diagonal;
+    return definite;
+  }
   Eigen::VectorXd solve(const Eigen::VectorXd& b) const { return f_.solve(b); }
 
   // A descent direction d with H d = -g to a relative residual `tolerance`: by conjugate
   // gradients on the last factorisation if `tryCg` and they converge, else by a new
   // factorisation of H + mu M with the smallest positive definite shift mu in 0, `shiftScale`,
   // 4 shiftScale, ...
-  Eigen::VectorXd direction(const SparseMatrix& h, long patternId, const Eigen::VectorXd& g,
+  Eigen::VectorXd direction(SparseMatrix& h, long patternId, const Eigen::VectorXd& g,
                             double tolerance, bool tryCg, const Eigen::VectorXd& mass,
                             double shiftScale) {
     if (valid_ && tryCg) {
@@ -128,7 +132,7 @@ class DirectionSolver {
     const bool tryLower = skipLower_ == 0;
     double mu = !tryLower ? lastShift_ : lower < shiftScale ? 0.0 : lower;
     const double first = mu;
-    while (!factorise(mu == 0.0 ? h : shifted(h, mass, mu), patternId)) {
+    while (!factoriseShifted(h, mass, mu, patternId)) {
       mu = mu == 0.0 ? shiftScale : mu * kShiftGrow;
     }
     if (!tryLower) {
@@ -193,6 +197,7 @@ RelaxResult Simulation::relaxByNewton(const CheckCallback& onCheck) {
   long hPattern = -1;  // the neighbour-list build h was made for
   const auto assemble = [&](const Eigen::VectorXd& x, const HeldPairs& held) {
     if (hPattern != neighbors_.builds()) {
+      h = HessianPattern{};  // the old pattern is freed before the new one is built
       h = energy->hessianPattern(neighbors_.pairs());
       hPattern = neighbors_.builds();
     }
@@ -269,7 +274,7 @@ RelaxResult Simulation::relaxByNewton(const CheckCallback& onCheck) {
       // shift that makes H + sigma M positive definite.
       // sigma within a factor 2 above -lambda_min, so that the iteration converges fast.
       double sigma = 1e-12 * baseShift;
-      while (!solver.factorise(shifted(h.lower, mass, sigma), hPattern)) sigma *= 2.0;
+      while (!solver.factoriseShifted(h.lower, mass, sigma, hPattern)) sigma *= 2.0;
       Eigen::VectorXd v = Eigen::VectorXd::LinSpaced(x.size(), 1.0, 2.0);
       for (int k = 0; k < kInverseIterations; ++k) {
         v = solver.solve(mass.cwiseProduct(v));

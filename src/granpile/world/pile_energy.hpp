@@ -24,6 +24,7 @@
 #include <array>
 #include <cstdint>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "granpile/contact/contact_law.hpp"
@@ -36,6 +37,19 @@ namespace granpile {
 /// pair, touching or not, so that it changes only with the neighbour list; each 2x2 block's
 /// place in the value array is found once, and refilling the values is one pass over the pairs.
 struct HessianPattern {
+  HessianPattern() = default;
+  ~HessianPattern() = default;
+  HessianPattern(const HessianPattern&) = default;
+  HessianPattern& operator=(const HessianPattern&) = default;
+  /// Eigen 3.4's SparseMatrix has no move operations, so these swap it instead of copying it.
+  HessianPattern(HessianPattern&& other) noexcept { *this = std::move(other); }
+  HessianPattern& operator=(HessianPattern&& other) noexcept {
+    lower.swap(other.lower);
+    pairSlot = std::move(other.pairSlot);
+    selfSlot = std::move(other.selfSlot);
+    return *this;
+  }
+
   Eigen::SparseMatrix<double> lower;  ///< the values (lower triangle, compressed)
   std::vector<std::array<int, 4>>
       pairSlot;  ///< pair k: its block's 4 values, or -1 (a fixed grain)

@@ -92,6 +92,7 @@ struct SupernodalHalves::Half {
   // factor's structure.
   void analyse(const SparseMatrix& lower, const std::vector<int>& interiorUnknowns,
                const std::vector<int>& separator) {
+    cholmod_free_factor(&factor, &c);  // before this analysis's work arrays are allocated
     const int n = static_cast<int>(lower.rows());
     interior = static_cast<int>(interiorUnknowns.size());
     global = interiorUnknowns;
@@ -129,7 +130,6 @@ struct SupernodalHalves::Half {
       source[k] = from[byPlace[k]];
     }
     values.assign(rows.size(), 0.0);
-    cholmod_free_factor(&factor, &c);
     cholmod_sparse a = lowerView(size(), columns.data(), rows.data(), values.data());
     factor = cholmod_analyze(&a, &c);
     check(c);
