@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -13,6 +14,7 @@
 #include <utility>
 #include <vector>
 
+#include "granpile/neighbor/verlet_list.hpp"
 #include "granpile/scenario/run_scenario.hpp"
 #include "granpile/scenario/scenario_parser.hpp"
 #include "granpile/world/pile_energy.hpp"
@@ -68,6 +70,63 @@ TEST_P(NewtonLaw, GradientAndHessianMatchFiniteDifferencesOfTheEnergy) {
   // Held springs pull the open pairs together: the held energy is higher.
   EXPECT_GT(energy.energy(u, list.pairs(), HeldPairs{all, stiffness}),
             energy.energy(u, list.pairs()));
+}
+
+// The pattern written in compressed form against the entries listed one by one: each grain's
+// diagonal block and each candidate pair's block between two mobile grains, lower triangle, every
+// entry once, and every slot at its entry. A moved pattern keeps them all.
+TEST(HessianPattern, HoldsEachGrainsAndEachCandidatePairsBlockOnceAtItsSlots) {
+  const std::string path = std::string(GRANPILE_SOURCE_DIR) + "/scenarios/paper/linear.toml";
+  const RunPlan plan = planRun(parseScenarioFile(path, {"pile.L=12"}));
+  const ParticleStore& p = plan.world.particles;
+  VerletList list(plan.settings.skin);
+  list.build(p);
+  const PileEnergy energy(p, plan.world.law, plan.world.gravity);
+  HessianPattern built = energy.hessianPattern(list.pairs());
+  const HessianPattern h = std::move(built);  // swapped, not copied (HessianPattern)
+
+  std::vector<long> unknown(p.size(), -1);
+  for (long i = 0, next = 0; i < static_cast<long>(p.size()); ++i) {
+    if (!p.isFixed(static_cast<std::size_t>(i))) unknown[static_cast<std::size_t>(i)] = 2 * next++;
+  }
+  using Entry = std::pair<long, long>;  // (row, column)
+  std::set<Entry> expected;
+  for (long k = 0; k < energy.dofs(); k += 2) expected.insert({{k, k}, {k + 1, k}, {k + 1, k + 1}});
+  for (const IndexPair pair : list.pairs()) {
+    const long ui = unknown[pair.i], uj = unknown[pair.j];
+    if (ui < 0 || uj < 0) continue;
+    const long hi = std::max(ui, uj), lo = std::min(ui, uj);
+    expected.insert({{hi, lo}, {hi, lo + 1}, {hi + 1, lo}, {hi + 1, lo + 1}});
+  }
+  std::vector<Entry> stored(static_cast<std::size_t>(h.lower.nonZeros()));
+  for (Eigen::Index column = 0; column < h.lower.outerSize(); ++column) {
+    for (Eigen::SparseMatrix<double>::InnerIterator it(h.lower, column); it; ++it) {
+      stored[static_cast<std::size_t>(&it.value() - h.lower.valuePtr())] = {it.row(), column};
+      EXPECT_EQ(it.value(), 0.0);
+    }
+  }
+  EXPECT_EQ(std::set<Entry>(stored.begin(), stored.end()), expected);
+  EXPECT_EQ(stored.size(), expected.size());  // no entry twice
+
+  for (long k = 0; k < energy.dofs(); k += 2) {
+    const auto& self = h.selfSlot[static_cast<std::size_t>(k / 2)];
+    EXPECT_EQ(stored[self[0]], Entry(k, k));
+    EXPECT_EQ(stored[self[1]], Entry(k + 1, k));
+    EXPECT_EQ(stored[self[2]], Entry(k + 1, k + 1));
+  }
+  ASSERT_EQ(h.pairSlot.size(), list.pairs().size());
+  for (std::size_t k = 0; k < h.pairSlot.size(); ++k) {
+    const long ui = unknown[list.pairs()[k].i], uj = unknown[list.pairs()[k].j];
+    if (ui < 0 || uj < 0) {
+      EXPECT_EQ(h.pairSlot[k][0], -1);
+      continue;
+    }
+    const long hi = std::max(ui, uj), lo = std::min(ui, uj);
+    EXPECT_EQ(stored[h.pairSlot[k][0]], Entry(hi, lo));
+    EXPECT_EQ(stored[h.pairSlot[k][1]], Entry(hi, lo + 1));
+    EXPECT_EQ(stored[h.pairSlot[k][2]], Entry(hi + 1, lo));
+    EXPECT_EQ(stored[h.pairSlot[k][3]], Entry(hi + 1, lo + 1));
+  }
 }
 
 std::set<std::pair<std::uint32_t, std::uint32_t>> contactSet(const RunOutcome& o) {
