@@ -102,14 +102,14 @@ struct SupernodalHalves::Half {
     // The lower triangle in the local order, by a counting sort on columns; `source` maps each
     // entry to its place in `lower`'s values.
     std::vector<std::pair<int, int>> entries;  // (local column, local row)
-    std::vector<std::ptrdiff_t> from;
+    std::vector<int> from;
     for (int j = 0; j < n; ++j) {
       if (local[j] < 0) continue;
       for (SparseMatrix::InnerIterator it(lower, j); it; ++it) {
         const int i = local[it.row()];
         if (i < 0) continue;
         entries.emplace_back(std::min(i, local[j]), std::max(i, local[j]));
-        from.push_back(&it.value() - lower.valuePtr());
+        from.push_back(static_cast<int>(&it.value() - lower.valuePtr()));
       }
     }
     columns.assign(static_cast<std::size_t>(size()) + 1, 0);
@@ -194,7 +194,7 @@ struct SupernodalHalves::Half {
   int interior = 0;
   std::vector<int> columns, rows;
   std::vector<double> values;
-  std::vector<std::ptrdiff_t> source;
+  std::vector<int> source;   // entries of `lower`, indexed by Eigen's int, as its own are
   Eigen::MatrixXd trailing;  // lower triangular
   Eigen::MatrixXd product;   // trailing trailing^T, lower triangle
 };

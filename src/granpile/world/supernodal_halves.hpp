@@ -13,7 +13,6 @@
 
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
-#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -45,8 +44,8 @@ class SupernodalHalves {
  private:
   struct Half;
   std::vector<std::unique_ptr<Half>> halves_;
-  std::vector<int> separator_;  // global indices, ascending: the Schur complement's order
-  std::vector<std::ptrdiff_t> separatorEntries_;      // H_SS's lower entries in `lower`'s values
+  std::vector<int> separator_;         // global indices, ascending: the Schur complement's order
+  std::vector<int> separatorEntries_;  // H_SS's lower entries in `lower`'s values
   std::vector<std::pair<int, int>> separatorPlaces_;  // ... and their (row, column) in it
   Eigen::MatrixXd schur_;  // the Schur complement's Cholesky factor, lower triangle
 };
