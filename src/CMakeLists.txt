@@ -9,6 +9,7 @@ add_library(granpile_core STATIC
   granpile/world/pile_energy.cpp
   granpile/world/newton_relax.cpp
   granpile/world/sparse_cholesky.cpp
+  granpile/world/amd_ordering.cpp
   granpile/world/supernodal_halves.cpp
   granpile/world/blas_setup.cpp
   granpile/scenario/pile_builder.cpp

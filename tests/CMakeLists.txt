@@ -12,6 +12,7 @@ add_executable(granpile_tests
   unit/scenario/coarse_start_test.cpp
   unit/analysis/stress_test.cpp
   unit/world/sparse_cholesky_test.cpp
+  unit/world/amd_ordering_test.cpp
   physics/collision_test.cpp
   physics/resting_disk_test.cpp
   physics/paper_pile_test.cpp
@@ -24,7 +25,7 @@ add_executable(granpile_tests
   cli/restart_test.cpp
   cli/run_outputs_test.cpp
 )
-target_link_libraries(granpile_tests PRIVATE granpile::core GTest::gtest_main GTest::gmock)
+target_link_libraries(granpile_tests PRIVATE granpile::core SuiteSparse::AMD GTest::gtest_main GTest::gmock)
 target_compile_definitions(granpile_tests PRIVATE
   GRANPILE_BINARY="$<TARGET_FILE:granpile>"
   GRANPILE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,13 +1,11 @@
 #include "granpile/world/sparse_cholesky.hpp"
 
-#include <amd.h>
-
 #include <Eigen/SparseCholesky>
 #include <cstdint>
-#include <new>
 #include <variant>
 #include <vector>
 
+#include "granpile/world/amd_ordering.hpp"
 #include "granpile/world/blas_setup.hpp"
 #include "granpile/world/supernodal_halves.hpp"
 
@@ -16,22 +14,18 @@ namespace {
 
 using SparseMatrix = Eigen::SparseMatrix<double>;
 
-// SuiteSparse's AMD as Eigen's ordering: the same fill as Eigen's own AMDOrdering, but Eigen's
-// forms A + A^T first, which made its analysis 7x slower (7.6 ms against 1.1 ms on the L = 100
-// Hessian, 92 against 17 ms at L = 400).
+// SuiteSparse's AMD as Eigen's ordering (amd_ordering.hpp): the same fill as Eigen's own
+// AMDOrdering, but Eigen's forms A + A^T first, which made its analysis 7x slower (7.6 ms against
+// 1.1 ms on the L = 100 Hessian, 92 against 17 ms at L = 400).
 struct SuiteSparseAmd {
   // `a`: the whole symmetric pattern, compressed (Eigen's SimplicialCholeskyBase::ordering).
   // Eigen wants the inverse permutation, new index to old: AMD's own output.
   template <class Matrix>
   void operator()(const Matrix& a,
                   Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int>& inverse) const {
-    const int n = static_cast<int>(a.rows());
-    inverse.resize(n);
-    double control[AMD_CONTROL];
-    amd_defaults(control);
-    const int status = amd_order(n, a.outerIndexPtr(), a.innerIndexPtr(), inverse.indices().data(),
-                                 control, nullptr);
-    if (status == AMD_OUT_OF_MEMORY) throw std::bad_alloc();
+    const std::vector<int> order =
+        amdOrdering(static_cast<int>(a.rows()), a.outerIndexPtr(), a.innerIndexPtr());
+    inverse.indices() = Eigen::Map<const Eigen::VectorXi>(order.data(), a.rows());
   }
 };
 

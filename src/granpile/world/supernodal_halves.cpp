@@ -1,6 +1,5 @@
 #include "granpile/world/supernodal_halves.hpp"
 
-#include <amd.h>
 #include <cholmod.h>
 
 #include <algorithm>
@@ -13,6 +12,7 @@
 #include <vector>
 
 #include "granpile/core/parallel.hpp"
+#include "granpile/world/amd_ordering.hpp"
 #include "granpile/world/blas_setup.hpp"
 
 // BLAS and LAPACK (Fortran interface: each character argument has a hidden length).
@@ -220,13 +220,7 @@ void SupernodalHalves::analyse(const SparseMatrix& lower, std::span<const std::i
   // dense block, in both halves, adds the rest (at L = 1000 14 % more work than the whole
   // factor, against 45 % with AMD on each half alone, 40 % more in one mirror half than in the
   // other).
-  std::vector<int> order(static_cast<std::size_t>(n));
-  double control[AMD_CONTROL];
-  amd_defaults(control);
-  if (n > 0 && amd_order(n, lower.outerIndexPtr(), lower.innerIndexPtr(), order.data(), control,
-                         nullptr) == AMD_OUT_OF_MEMORY) {
-    throw std::bad_alloc();
-  }
+  const std::vector<int> order = amdOrdering(n, lower.outerIndexPtr(), lower.innerIndexPtr());
   std::vector<std::vector<int>> interior(2);
   separator_.clear();
   for (const int i : order) {
