@@ -244,7 +244,16 @@ RelaxResult Simulation::relaxByNewton(const CheckCallback& onCheck) {
       recent.assign(1, pi);
       continue;
     }
-    if (onCheck && !onCheck(check())) return finish(RelaxEnding::Stopped);
+    // The hook (progress, checkpoints, a stop request) gets the iteration's own residual, not a
+    // full check(): its forces and contact measures took 3 % of an L = 100 run.
+    if (onCheck) {
+      StateCheck progress;
+      progress.step = step_;
+      progress.time = time();
+      progress.rampDone = true;
+      progress.maxResidual = residual;
+      if (!onCheck(progress)) return finish(RelaxEnding::Stopped);
+    }
     // The first step holds the contacts the start expects closed (pairsToHold) with the
     // stiffness dt was derived for, k = (m/2)(pi/(50 dt))^2: from the untouched lattice it is
     // then the elastic lattice's response to gravity instead of a blind step. An estimate is held
