@@ -9,6 +9,8 @@
 #include <utility>
 #include <vector>
 
+#include "granpile/core/parallel.hpp"
+
 namespace granpile {
 namespace {
 
@@ -201,12 +203,21 @@ std::vector<CoarsePileSolve> startFrom(RunPlan& plan, const CoarseCheck& onCheck
     for (std::size_t k = 0; k < pairs.size(); ++k) {
       closed[k] = contacts.contains({pairs[k].i, pairs[k].j}) ? 1 : 0;
     }
-    plan.settings.newtonClosedAtStart =
-        closedCounterparts(p.position, p, lattice, pairs, closed, s, d0);
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      if (p.isFixed(i)) continue;
-      p.position[i] += scale * interpolate(grid, lattice, u, (1.0 / s) * p.position[i], d0);
-    }
+    // The two halves of the estimate, side by side on two threads where there are two.
+    std::vector<Vec2> shift(p.size());
+    parallelTasks(2, [&](int task) {
+      if (task == 0) {
+        plan.settings.newtonClosedAtStart =
+            closedCounterparts(p.position, p, lattice, pairs, closed, s, d0);
+        return;
+      }
+      for (std::size_t i = 0; i < p.size(); ++i) {
+        if (!p.isFixed(i)) {
+          shift[i] = scale * interpolate(grid, lattice, u, (1.0 / s) * p.position[i], d0);
+        }
+      }
+    });
+    for (std::size_t i = 0; i < p.size(); ++i) p.position[i] += shift[i];
     plan.settings.newtonFromLattice = false;
   }
   solve.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
