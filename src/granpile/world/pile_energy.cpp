@@ -123,7 +123,8 @@ Eigen::VectorXd PileEnergy::gradient(const Eigen::VectorXd& u, std::span<const I
 HessianPattern PileEnergy::hessianPattern(std::span<const IndexPair> pairs) const {
   // Written in compressed form at once: a triplet list and setFromTriplets took three times the
   // matrix's memory (920 MB at L = 3000, while the last factor was still held). Grain k's two
-  // columns hold its own block, then the blocks of its partners with higher unknowns, ascending.
+  // columns hold its own block, then the blocks of its partners with higher unknowns, ascending;
+  // each block's slots are known as it is written.
   const std::size_t grains = mobile_.size();
   std::vector<int> firstPartner(grains + 1, 0);
   for (const IndexPair pair : pairs) {
@@ -131,54 +132,47 @@ HessianPattern PileEnergy::hessianPattern(std::span<const IndexPair> pairs) cons
     if (ui >= 0 && uj >= 0) ++firstPartner[static_cast<std::size_t>(std::min(ui, uj) / 2) + 1];
   }
   std::partial_sum(firstPartner.begin(), firstPartner.end(), firstPartner.begin());
-  std::vector<int> partners(static_cast<std::size_t>(firstPartner.back()));
+  std::vector<std::pair<int, int>> partners(static_cast<std::size_t>(firstPartner.back()));
   std::vector<int> next(firstPartner.begin(), firstPartner.end() - 1);
-  for (const IndexPair pair : pairs) {
-    const long ui = unknown_[pair.i], uj = unknown_[pair.j];
-    if (ui < 0 || uj < 0) continue;
-    partners[next[static_cast<std::size_t>(std::min(ui, uj) / 2)]++] =
-        static_cast<int>(std::max(ui, uj) / 2);
-  }
   HessianPattern h;
+  h.pairSlot.assign(pairs.size(), {-1, -1, -1, -1});  // a pair with a fixed grain has no block
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    const long ui = unknown_[pairs[k].i], uj = unknown_[pairs[k].j];
+    if (ui < 0 || uj < 0) continue;
+    partners[static_cast<std::size_t>(next[static_cast<std::size_t>(std::min(ui, uj) / 2)]++)] = {
+        static_cast<int>(std::max(ui, uj) / 2), static_cast<int>(k)};
+  }
   h.lower.resize(dofs(), dofs());
   h.lower.resizeNonZeros(static_cast<Eigen::Index>(3 * grains + 4 * partners.size()));
   int* outer = h.lower.outerIndexPtr();
   int* inner = h.lower.innerIndexPtr();
+  h.selfSlot.resize(grains);
   int entry = 0;
-  for (std::size_t k = 0; k < grains; ++k) {
-    const auto begin = partners.begin() + firstPartner[k];
-    const auto end = partners.begin() + firstPartner[k + 1];
+  for (std::size_t g = 0; g < grains; ++g) {
+    const auto begin = partners.begin() + firstPartner[g];
+    const auto end = partners.begin() + firstPartner[g + 1];
     std::sort(begin, end);
-    const int self = static_cast<int>(2 * k);
-    for (int column = self; column < self + 2; ++column) {
-      outer[column] = entry;
-      for (int row = column; row < self + 2; ++row) inner[entry++] = row;
-      for (auto partner = begin; partner != end; ++partner) {
-        inner[entry++] = 2 * *partner;
-        inner[entry++] = 2 * *partner + 1;
-      }
+    const int self = static_cast<int>(2 * g);
+    const auto count = static_cast<int>(end - begin);
+    const int first = entry;                   // column 2g: rows 2g, 2g + 1, then the partners'
+    const int second = first + 2 + 2 * count;  // column 2g + 1: row 2g + 1, then the partners'
+    outer[self] = first;
+    outer[self + 1] = second;
+    inner[first] = self;
+    inner[first + 1] = self + 1;
+    inner[second] = self + 1;
+    h.selfSlot[g] = {first, first + 1, second};
+    for (int m = 0; m < count; ++m) {
+      const auto [partner, pair] = begin[m];
+      const int a = first + 2 + 2 * m, b = second + 1 + 2 * m;
+      inner[a] = inner[b] = 2 * partner;
+      inner[a + 1] = inner[b + 1] = 2 * partner + 1;
+      h.pairSlot[static_cast<std::size_t>(pair)] = {a, b, a + 1, b + 1};
     }
+    entry = second + 1 + 2 * count;
   }
   outer[dofs()] = entry;
   std::fill(h.lower.valuePtr(), h.lower.valuePtr() + entry, 0.0);
-  const auto slot = [&](long row, long col) {
-    const int* begin = h.lower.innerIndexPtr() + h.lower.outerIndexPtr()[col];
-    const int* end = h.lower.innerIndexPtr() + h.lower.outerIndexPtr()[col + 1];
-    return static_cast<int>(std::lower_bound(begin, end, row) - h.lower.innerIndexPtr());
-  };
-  h.selfSlot.reserve(mobile_.size());
-  for (long k = 0; k < dofs(); k += 2)
-    h.selfSlot.push_back({slot(k, k), slot(k + 1, k), slot(k + 1, k + 1)});
-  h.pairSlot.reserve(pairs.size());
-  for (const IndexPair pair : pairs) {
-    const long ui = unknown_[pair.i], uj = unknown_[pair.j];
-    if (ui < 0 || uj < 0) {
-      h.pairSlot.push_back({-1, -1, -1, -1});
-      continue;
-    }
-    const long hi = std::max(ui, uj), lo = std::min(ui, uj);
-    h.pairSlot.push_back({slot(hi, lo), slot(hi, lo + 1), slot(hi + 1, lo), slot(hi + 1, lo + 1)});
-  }
   return h;
 }
 
