@@ -20,16 +20,18 @@ std::vector<int> amd(int n, const int* columnStarts, const int* rows) {
 }
 
 // The pattern of the 2x2 blocks (grain g: unknowns 2g and 2g + 1) in `starts` and `grains`, and
-// true, when every block is empty or whole (the diagonal ones of a lower triangle: a triangle).
+// true, when every block is empty or full (a lower triangle's diagonal blocks: their own lower
+// triangle).
 bool blockPattern(int n, const int* columnStarts, const int* rows, std::vector<int>& starts,
                   std::vector<int>& grains) {
   if (n % 2 != 0) return false;
   starts.assign(static_cast<std::size_t>(n / 2) + 1, 0);
   grains.clear();
   for (int g = 0; g < n / 2; ++g) {
-    const int* first = rows + columnStarts[2 * g];
-    const int* second = rows + columnStarts[2 * g + 1];
-    const int* end = rows + columnStarts[2 * g + 2];
+    const std::ptrdiff_t column = 2 * static_cast<std::ptrdiff_t>(g);
+    const int* first = rows + columnStarts[column];
+    const int* second = rows + columnStarts[column + 1];
+    const int* end = rows + columnStarts[column + 2];
     // Sorted rows: a whole block lists rows 2h and 2h + 1 in both columns, except the diagonal
     // block of a triangle, which lists (2g, 2g), (2g + 1, 2g) and (2g + 1, 2g + 1) only.
     const int* a = first;

@@ -38,7 +38,8 @@ SparseMatrix blockGridLaplacian(int m) {
       if (i + 1 < m) block(node + m, node, -1.0);
     }
   }
-  SparseMatrix a(2 * m * m, 2 * m * m);
+  const Eigen::Index n = 2 * Eigen::Index{m} * m;
+  SparseMatrix a(n, n);
   a.setFromTriplets(t.begin(), t.end());
   return a;
 }
