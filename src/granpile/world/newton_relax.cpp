@@ -44,8 +44,10 @@ namespace {
 
 using SparseMatrix = Eigen::SparseMatrix<double>;
 
-constexpr int kMaxCgIterations = 6;           // beyond this, factorise H anew
-constexpr double kCgResidual = 1e-2;          // conjugate gradients are tried below this
+constexpr int kMaxCgIterations = 6;                      // beyond this, factorise H anew
+constexpr double kCgResidual = 1e-2;                     // conjugate gradients are tried below this
+constexpr long kMaxChangedForCg = 2 * kMaxCgIterations;  // and where at most this many contacts
+                                                         // changed since the last factorisation
 constexpr double kShiftGrow = 4.0;            // mu while H + mu M is not positive definite
 constexpr long kMaxShiftSkips = 4;            // directions that keep the last shift at most
 constexpr int kEnergyMemory = 5;              // the non-monotone rule's reference energies
@@ -219,6 +221,28 @@ RelaxResult Simulation::relaxByNewton(const CheckCallback& onCheck) {
     return held;
   };
   Eigen::VectorXd x = Eigen::VectorXd::Zero(exact.dofs());  // displacements
+  // Conjugate gradients on the last factorisation need more iterations the more contacts opened
+  // or closed since it: in piles of L = 150 to 800 they converged within kMaxCgIterations in 104
+  // of 105 attempts after at most 12 changes, 9 of 21 after 14 to 34 and none of 4 after more. A
+  // failed attempt costs about a factorisation at L = 1000, so beyond kMaxChangedForCg changes
+  // it is skipped (docs/performance.md).
+  Eigen::VectorXd xFactorised;  // where the last factorisation was made, for the pairs of
+  long patternFactorised = -1;  // this neighbour-list build
+  long factorisationsSeen = 0;
+  const auto noteFactorisation = [&] {
+    if (solver.factorisations() == factorisationsSeen) return;
+    factorisationsSeen = solver.factorisations();
+    xFactorised = x;
+    patternFactorised = hPattern;
+  };
+  const auto fewContactsChanged = [&] {
+    if (patternFactorised != hPattern) return true;  // other pairs: no count
+    const std::vector<char> before = energy->pairsCloserThan(xFactorised, neighbors_.pairs(), 0.0);
+    const std::vector<char> now = energy->pairsCloserThan(x, neighbors_.pairs(), 0.0);
+    long changed = 0;
+    for (std::size_t k = 0; k < now.size(); ++k) changed += before[k] != now[k] ? 1 : 0;
+    return changed <= kMaxChangedForCg;
+  };
   neighbors_.update(p);
   double pi = energy->energy(x, neighbors_.pairs());
   std::deque<double> recent{pi};  // the last accepted energies
@@ -266,6 +290,7 @@ RelaxResult Simulation::relaxByNewton(const CheckCallback& onCheck) {
     assemble(x, {});
     if (holding && !settings_.newtonFromLattice) {
       factorisedExact = solver.factorise(h.lower, hPattern);
+      noteFactorisation();
       holding = !factorisedExact;
     }
     result.heldAtStart = result.heldAtStart || holding;
@@ -284,6 +309,7 @@ RelaxResult Simulation::relaxByNewton(const CheckCallback& onCheck) {
       // sigma within a factor 2 above -lambda_min, so that the iteration converges fast.
       double sigma = 1e-12 * baseShift;
       while (!solver.factoriseShifted(h.lower, mass, sigma, hPattern)) sigma *= 2.0;
+      noteFactorisation();
       Eigen::VectorXd v = Eigen::VectorXd::LinSpaced(x.size(), 1.0, 2.0);
       for (int k = 0; k < kInverseIterations; ++k) {
         v = solver.solve(mass.cwiseProduct(v));
@@ -332,7 +358,9 @@ RelaxResult Simulation::relaxByNewton(const CheckCallback& onCheck) {
         std::min(1e-2, std::max(1e-2 * residual, 0.1 * settings_.residual / residual));
     const Eigen::VectorXd d = solver.direction(
         h.lower, hPattern, holding ? energy->gradient(x, neighbors_.pairs(), held) : g, tolerance,
-        residual < kCgResidual || factorisedExact, mass, 1e-6 * baseShift);
+        factorisedExact || (residual < kCgResidual && fewContactsChanged()), mass,
+        1e-6 * baseShift);
+    noteFactorisation();
     const double slope = g.dot(d);
     const double reference = *std::max_element(recent.begin(), recent.end());
     double t = std::min(1.0, settings_.skin / d.cwiseAbs().maxCoeff());
