@@ -203,7 +203,8 @@ std::vector<CoarsePileSolve> startFrom(RunPlan& plan, const CoarseCheck& onCheck
     for (std::size_t k = 0; k < pairs.size(); ++k) {
       closed[k] = contacts.contains({pairs[k].i, pairs[k].j}) ? 1 : 0;
     }
-    // The two halves of the estimate, side by side on two threads where there are two.
+    // The expected contacts and the displacements, side by side on two threads where there are
+    // two (the same arithmetic on one).
     std::vector<Vec2> shift(p.size());
     parallelTasks(2, [&](int task) {
       if (task == 0) {

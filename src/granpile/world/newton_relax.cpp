@@ -10,12 +10,11 @@
 //
 // The linear solves reuse work near the solution, where H changes by the few contacts that opened
 // or closed: the last sparse Cholesky factorisation (sparse_cholesky.hpp: simplicial LDL^T or
-// supernodal LL^T) preconditions conjugate gradients on the new H,
-// to a tolerance that tightens with the residual down to what the target needs (an inexact
-// Newton method). Earlier, or when
-// they fail to converge within a few iterations, H is factorised anew, with the smallest shift
-// mu M (M the masses) that makes it positive definite where a grain has lost its contacts or
-// compressed contacts have made it indefinite.
+// supernodal LL^T) preconditions conjugate gradients on the new H, where at most a dozen contacts
+// changed since it, to a tolerance that tightens with the residual down to what the target needs
+// (an inexact Newton method). Earlier, or when they fail to converge within a few iterations, H is
+// factorised anew, with the smallest shift mu M (M the masses) that makes it positive definite
+// where a grain has lost its contacts or compressed contacts have made it indefinite.
 //
 // The first step may hold pairs closed that are open (HeldPairs, pile_energy.hpp): from the
 // untouched lattice the touching ones, from an estimate the ones it expects closed where its own
@@ -44,10 +43,9 @@ namespace {
 
 using SparseMatrix = Eigen::SparseMatrix<double>;
 
-constexpr int kMaxCgIterations = 6;                      // beyond this, factorise H anew
-constexpr double kCgResidual = 1e-2;                     // conjugate gradients are tried below this
-constexpr long kMaxChangedForCg = 2 * kMaxCgIterations;  // and where at most this many contacts
-                                                         // changed since the last factorisation
+constexpr int kMaxCgIterations = 6;           // beyond this, factorise H anew
+constexpr double kCgResidual = 1e-2;          // conjugate gradients are tried below this,
+constexpr long kMaxChangedForCg = 12;         // after at most this many contact changes
 constexpr double kShiftGrow = 4.0;            // mu while H + mu M is not positive definite
 constexpr long kMaxShiftSkips = 4;            // directions that keep the last shift at most
 constexpr int kEnergyMemory = 5;              // the non-monotone rule's reference energies
