@@ -5,7 +5,7 @@
 /// Newton's Hessian couples each grain's two unknowns (x, z) to the same partners, so its pattern
 /// is that of the grains' graph with every vertex doubled. AMD on the grains' graph, each grain's
 /// two unknowns then kept together, gives the same fill (3.06e8 against 3.08e8 entries in L at
-/// L = 3000) four times faster at L = 1000 and eleven times faster at L = 3000, where AMD on the
+/// L = 3000), 2.7 times faster at L = 1000 and 11 times faster at L = 3000, where AMD on the
 /// unknowns took 4.1 s (docs/performance.md).
 
 #include <vector>
