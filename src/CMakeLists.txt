@@ -10,6 +10,8 @@ add_library(granpile_core STATIC
   granpile/world/newton_relax.cpp
   granpile/world/sparse_cholesky.cpp
   granpile/world/amd_ordering.cpp
+  granpile/world/fill_ordering.cpp
+  granpile/world/mirror_symmetry.cpp
   granpile/world/supernodal_halves.cpp
   granpile/world/blas_setup.cpp
   granpile/scenario/pile_builder.cpp

@@ -13,6 +13,7 @@ add_executable(granpile_tests
   unit/analysis/stress_test.cpp
   unit/world/sparse_cholesky_test.cpp
   unit/world/amd_ordering_test.cpp
+  unit/world/mirror_symmetry_test.cpp
   physics/collision_test.cpp
   physics/resting_disk_test.cpp
   physics/paper_pile_test.cpp

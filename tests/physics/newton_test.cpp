@@ -136,9 +136,9 @@ std::set<std::pair<std::uint32_t, std::uint32_t>> contactSet(const RunOutcome& o
 }
 
 // L = 40 starts from the lattice; L = 100 from the static pile L = 50 (itself from L = 25), with
-// relax.coarse_start = false from the lattice, and with CHOLMOD's supernodal factorisation
-// instead of the simplicial one that "auto" takes at this size: every run must land on MD's
-// state.
+// relax.coarse_start = false from the lattice, with CHOLMOD's supernodal factorisation instead of
+// the simplicial one that "auto" takes at this size, and on all the unknowns instead of the
+// symmetric half (relax.mirror_symmetry = false): every run must land on MD's state.
 TEST_P(NewtonLaw, ReachesMdsStaticStateQuadraticallyAndAtAMinimum) {
   struct Start {
     const char* size;
@@ -149,7 +149,8 @@ TEST_P(NewtonLaw, ReachesMdsStaticStateQuadraticallyAndAtAMinimum) {
   for (const Start& start : {Start{"pile.L=40", "relax.coarse_start=true", {}},
                              Start{"pile.L=100", "relax.coarse_start=true", {25, 50}},
                              Start{"pile.L=100", "relax.coarse_start=false", {}},
-                             Start{"pile.L=100", "relax.factorisation=\"supernodal\"", {25, 50}}}) {
+                             Start{"pile.L=100", "relax.factorisation=\"supernodal\"", {25, 50}},
+                             Start{"pile.L=100", "relax.mirror_symmetry=false", {25, 50}}}) {
     const std::string label = std::string(start.size) + " " + start.option;
     if (!mdOf.contains(start.size)) {
       mdOf.emplace(start.size, relaxPaperPile(GetParam(), {start.size, "relax.residual=1e-8",
@@ -170,6 +171,8 @@ TEST_P(NewtonLaw, ReachesMdsStaticStateQuadraticallyAndAtAMinimum) {
     }
     EXPECT_EQ(coarsePiles, start.coarsePiles) << label;
     EXPECT_TRUE(nt.relax.minimumVerified) << label;
+    EXPECT_EQ(nt.relax.mirrorSymmetric, std::string(start.option) != "relax.mirror_symmetry=false")
+        << label;
     EXPECT_LT(nt.relax.last.maxResidual, 1e-12) << label;
     EXPECT_EQ(contactSet(md), contactSet(nt)) << label;
     double peak = 0.0;
@@ -230,23 +233,29 @@ RelaxSettings smallNewtonSettings() {
 // With either factorisation, which must each see the saddle's negative curvature.
 class NewtonSaddle : public testing::TestWithParam<CholeskyKind> {};
 
+// The balanced disk is in equilibrium, but a saddle of the energy: rolling sideways lowers it,
+// and it rolls about 7 degrees down the fixed disk onto one of the two at (+-d, d/2). The system is
+// its own mirror image, and the saddle is a minimum among the symmetric states: with the mirror,
+// the symmetric block of H is positive definite and the antisymmetric one (the rolling) is not.
 TEST_P(NewtonSaddle, LeavesASaddleForAMinimum) {
-  // The balanced disk is in equilibrium, but a saddle of the energy: rolling sideways lowers it,
-  // and it rolls about 7 degrees down the fixed disk onto one of the two at (+-d, d/2).
   const double d = kDiameter;
-  RelaxSettings settings = smallNewtonSettings();
-  settings.cholesky = GetParam();
-  Simulation sim(balancedDisk(0.5 * d), settings);
-  const double before = sim.world().particles.position[3].z;
-  const RelaxResult result = sim.relax();
-  ASSERT_TRUE(result.converged()) << result.reason;
-  EXPECT_TRUE(result.minimumVerified);
-  EXPECT_GE(result.negativeCurvatureEscapes, 1);
-  const Vec2 x = sim.world().particles.position[3];
-  EXPECT_GT(std::abs(x.x), 0.1 * d);  // it rolled onto a neighbour (sin 7.4 deg = 0.129)
-  EXPECT_LT(std::abs(x.x), 0.15 * d);
-  EXPECT_LT(x.z, before);  // and lost height
-  EXPECT_EQ(sim.contacts().size(), 2u);
+  for (const bool mirror : {true, false}) {
+    RelaxSettings settings = smallNewtonSettings();
+    settings.cholesky = GetParam();
+    settings.newtonMirror = mirror;
+    Simulation sim(balancedDisk(0.5 * d), settings);
+    const double before = sim.world().particles.position[3].z;
+    const RelaxResult result = sim.relax();
+    ASSERT_TRUE(result.converged()) << result.reason;
+    EXPECT_TRUE(result.minimumVerified) << mirror;
+    EXPECT_GE(result.negativeCurvatureEscapes, 1) << mirror;
+    EXPECT_FALSE(result.mirrorSymmetric) << mirror;  // it left the symmetric states
+    const Vec2 x = sim.world().particles.position[3];
+    EXPECT_GT(std::abs(x.x), 0.1 * d) << mirror;  // it rolled onto a neighbour (sin 7.4 deg)
+    EXPECT_LT(std::abs(x.x), 0.15 * d) << mirror;
+    EXPECT_LT(x.z, before) << mirror;  // and lost height
+    EXPECT_EQ(sim.contacts().size(), 2u) << mirror;
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Factorisations, NewtonSaddle,

@@ -187,6 +187,7 @@ std::vector<CoarsePileSolve> startFrom(RunPlan& plan, const CoarseCheck& onCheck
   solve.converged = relaxed.converged();
   solve.heldAtStart = relaxed.heldAtStart;
   solve.minimumVerified = relaxed.minimumVerified;
+  solve.mirrorSymmetric = relaxed.mirrorSymmetric;
   if (solve.converged) {
     std::vector<Vec2> u(lattice.size());
     for (std::size_t i = 0; i < u.size(); ++i) {

@@ -41,6 +41,7 @@ struct CoarsePileSolve {
   bool converged = false;        ///< reached the residual (otherwise the lattice start stands)
   bool heldAtStart = false;      ///< its first Newton step held contacts closed (RelaxResult)
   bool minimumVerified = false;  ///< its end is a verified minimum (only pile L/2 is checked)
+  bool mirrorSymmetric = false;  ///< solved in its symmetric displacements (RelaxResult)
   double seconds = 0.0;          ///< wall time of its own solve and interpolation
 };
 

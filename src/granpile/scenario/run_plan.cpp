@@ -8,6 +8,7 @@
 
 #include "granpile/contact/contact_law.hpp"
 #include "granpile/core/errors.hpp"
+#include "granpile/world/mirror_symmetry.hpp"
 
 namespace granpile {
 namespace {
@@ -271,6 +272,7 @@ RunPlan resolveRun(const ScenarioSpec& spec) {
   r.checkEvery = spec.relax.checkEvery;
   r.skin = spec.relax.skin * d0;
   r.abortOverlap = spec.relax.abortOverlap;
+  r.newtonMirror = spec.relax.mirrorSymmetry;
   // A damped pile's kinetic energy may rise for up to a period of its slowest mode (at L = 1000,
   // 245 checks of 100 steps) without anything going wrong: only a longer rise means trouble.
   const double slowestPeriodChecks =
@@ -290,6 +292,8 @@ RunPlan planRun(const ScenarioSpec& spec) {
   const ParticleStore& p = plan.world.particles;
   std::size_t unknowns = 0;
   for (std::size_t i = 0; i < p.size(); ++i) unknowns += p.isFixed(i) ? 0 : 2;
+  // A mirror-symmetric pile factorises its symmetric half (world/mirror_symmetry.hpp).
+  if (plan.settings.newtonMirror && MirrorSymmetry::find(p, 0.0)) unknowns /= 2;
   const std::string& kind = spec.relax.factorisation;
   plan.settings.cholesky =
       kind == "supernodal" || (kind == "auto" && unknowns >= kSupernodalUnknowns)

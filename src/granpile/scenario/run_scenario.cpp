@@ -57,6 +57,7 @@ nlohmann::json coarsePilesJson(const std::vector<CoarsePileSolve>& solves) {
                     {"converged", s.converged},
                     {"held_at_start", s.heldAtStart},
                     {"minimum_verified", s.minimumVerified},
+                    {"mirror_symmetric", s.mirrorSymmetric},
                     {"seconds", s.seconds}});
   }
   return list;
@@ -113,6 +114,7 @@ nlohmann::json scenarioJson(const ScenarioSpec& s) {
         {"dt", orNull(s.relax.dt)},
         {"check_dt", s.relax.checkDt},
         {"coarse_start", s.relax.coarseStart},
+        {"mirror_symmetry", s.relax.mirrorSymmetry},
         {"global_damping", orNull(s.relax.globalDamping)},
         {"adaptive_damping", orNull(s.relax.adaptiveDamping)},
         {"ke_over_pe", s.relax.keOverPe},
@@ -143,6 +145,7 @@ nlohmann::json summaryJson(const RunOutcome& o) {
                             {"minimum_verified", o.relax.minimumVerified},
                             {"held_at_start", o.relax.heldAtStart},
                             {"negative_curvature_escapes", o.relax.negativeCurvatureEscapes},
+                            {"mirror_symmetric", o.relax.mirrorSymmetric},
                             {"residual_from_positions", o.relax.residualFromPositions},
                             {"factorisation", plan.settings.cholesky == CholeskyKind::Supernodal
                                                   ? "supernodal"

@@ -167,6 +167,15 @@ std::vector<ScenarioKey> makeKeys() {
        "\"newton\": the sparse Cholesky factorisation, \"simplicial\" (Eigen's LDL^T), "
        "\"supernodal\" (CHOLMOD's LL^T) or \"auto\" (supernodal from 10 000 unknowns)",
        [](S& s, const V& v) { s.relax.factorisation = std::get<std::string>(v); }},
+      {"relax.mirror_symmetry",
+       KeyType::Boolean,
+       "-",
+       {},
+       "true",
+       "\"newton\": a pile that is its own mirror image about x = 0 is solved in its symmetric "
+       "displacements, half the unknowns, and its minimum checked on both halves of the Hessian; "
+       "false: on all the unknowns",
+       [](S& s, const V& v) { s.relax.mirrorSymmetry = std::get<bool>(v); }},
       {"relax.global_damping", KeyType::Number, "1/s", nonNegative(), "1.5 omega_1",
        "global viscous damping gamma: a = F/m - gamma v (with relax.adaptive_damping, its start)",
        [](S& s, const V& v) { s.relax.globalDamping = num(v); }},

@@ -49,6 +49,7 @@ struct RelaxSection {
   bool checkDt = true;                  ///< refuse an unstable dt
   bool coarseStart = true;              ///< Newton: start from the static pile L/2
   std::string factorisation = "auto";   ///< Newton: "auto", "simplicial" or "supernodal"
+  bool mirrorSymmetry = true;           ///< Newton: a symmetric pile in its symmetric half
   std::optional<double> globalDamping;  ///< 1/s; default from the pile's slowest mode
   /// "md": gamma follows the slowest motion; default: on unless globalDamping is given
   std::optional<bool> adaptiveDamping;

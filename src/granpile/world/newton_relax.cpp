@@ -16,24 +16,33 @@
 // factorised anew, with the smallest shift mu M (M the masses) that makes it positive definite
 // where a grain has lost its contacts or compressed contacts have made it indefinite.
 //
+// A pile that is its own mirror image (mirror_symmetry.hpp: the paper's piles) stays symmetric
+// under these steps, so they are solved on the symmetric block of H alone, half the unknowns.
+//
 // The first step may hold pairs closed that are open (HeldPairs, pile_energy.hpp): from the
 // untouched lattice the touching ones, from an estimate the ones it expects closed where its own
 // Hessian is not positive definite (scenario/coarse_start.hpp).
 //
 // At the end H itself must factorise as positive definite (Sylvester's inertia: a true
-// minimum; not checked for the smaller piles below L/2 of a coarse start, RelaxSettings). Otherwise
-// the state is a saddle: inverse iteration on (H + sigma M)^-1 M finds the direction of most
-// negative curvature, a line search along it lowers Pi, and the minimisation starts again. Where no
-// step along it lowers Pi the run ends, static but not verified.
+// minimum; not checked for the smaller piles below L/2 of a coarse start, RelaxSettings), or, at a
+// symmetric state, both its symmetric and its antisymmetric block. Otherwise the state is a saddle
+// (or a minimum among the symmetric states alone), the iteration goes on with the whole H, and:
+// inverse iteration on (H + sigma M)^-1 M finds the direction of most negative curvature, a line
+// search along it lowers Pi, and the minimisation starts again. Where no step along it lowers Pi
+// the run ends, static but not verified.
 
 #include <Eigen/IterativeLinearSolvers>
 #include <algorithm>
 #include <cmath>
 #include <deque>
+#include <memory>
 #include <numbers>
+#include <optional>
+#include <stdexcept>
 #include <unordered_set>
 #include <utility>
 
+#include "granpile/world/mirror_symmetry.hpp"
 #include "granpile/world/pile_energy.hpp"
 #include "granpile/world/simulation.hpp"
 #include "granpile/world/sparse_cholesky.hpp"
@@ -43,18 +52,20 @@ namespace {
 
 using SparseMatrix = Eigen::SparseMatrix<double>;
 
-constexpr int kMaxCgIterations = 6;           // beyond this, factorise H anew
-constexpr double kCgResidual = 1e-2;          // conjugate gradients are tried below this,
-constexpr long kMaxChangedForCg = 12;         // after at most this many contact changes
-constexpr double kShiftGrow = 4.0;            // mu while H + mu M is not positive definite
-constexpr long kMaxShiftSkips = 4;            // directions that keep the last shift at most
-constexpr int kEnergyMemory = 5;              // the non-monotone rule's reference energies
-constexpr double kSufficientDecrease = 1e-4;  // Armijo's constant
-constexpr int kMaxHalvings = 50;              // a step shorter than 2^-50 of Newton's: give up
-constexpr int kInverseIterations = 40;        // for the negative-curvature direction
-constexpr int kMaxEscapes = 20;               // saddles left before the run gives up
-constexpr double kWarmStartResidual = 1e-3;   // the linear warm start stops here
-constexpr double kTouchingGap = 1e-6;         // gaps below this fraction of the skin: touching
+constexpr int kMaxCgIterations = 6;                // beyond this, factorise H anew
+constexpr double kCgResidual = 1e-2;               // conjugate gradients are tried below this,
+constexpr long kMaxChangedForCg = 12;              // after at most this many contact changes
+constexpr double kShiftGrow = 4.0;                 // mu while H + mu M is not positive definite
+constexpr long kMaxShiftSkips = 4;                 // directions that keep the last shift at most
+constexpr int kEnergyMemory = 5;                   // the non-monotone rule's reference energies
+constexpr double kSufficientDecrease = 1e-4;       // Armijo's constant
+constexpr int kMaxHalvings = 50;                   // a step shorter than 2^-50 of Newton's: give up
+constexpr int kInverseIterations = 40;             // for the negative-curvature direction
+constexpr int kMaxEscapes = 20;                    // saddles left before the run gives up
+constexpr double kWarmStartResidual = 1e-3;        // the linear warm start stops here
+constexpr double kTouchingGap = 1e-6;              // gaps below this fraction of the skin: touching
+constexpr double kMirrorTolerance = 1e-9;          // images this close, in skins, are made exact
+constexpr long kNestedDissectionUnknowns = 60000;  // the half pile's block ordered by METIS
 
 // Eigen's preconditioner interface around a factorisation made for an earlier Hessian.
 class EarlierFactorisation {
@@ -83,8 +94,8 @@ class EarlierFactorisation {
 // once per pattern (the Hessian's pattern changes only with the neighbour list).
 class DirectionSolver {
  public:
-  DirectionSolver(CholeskyKind kind, std::vector<std::int8_t> sides)
-      : f_(kind), sides_(std::move(sides)) {}
+  DirectionSolver(CholeskyKind kind, std::vector<std::int8_t> sides, FillOrdering ordering)
+      : f_(kind, ordering), sides_(std::move(sides)) {}
   // True when `a` is positive definite.
   bool factorise(const SparseMatrix& a, long patternId) {
     if (patternId != pattern_) {
@@ -161,10 +172,21 @@ class DirectionSolver {
   long skipBackoff_ = 0;    // how many the last failure of a quarter set
 };
 
+bool samePattern(const SparseMatrix& a, const SparseMatrix& b) {
+  return a.rows() == b.rows() && a.nonZeros() == b.nonZeros() &&
+         std::equal(a.outerIndexPtr(), a.outerIndexPtr() + a.outerSize() + 1, b.outerIndexPtr()) &&
+         std::equal(a.innerIndexPtr(), a.innerIndexPtr() + a.nonZeros(), b.innerIndexPtr());
+}
+
 }  // namespace
 
 RelaxResult Simulation::relaxByNewton(const CheckCallback& onCheck) {
   ParticleStore& p = world_.particles;
+  // A pile that is its own mirror image is solved in its symmetric displacements while its
+  // state stays symmetric (mirror_symmetry.hpp): its images are first made exact.
+  std::optional<MirrorSymmetry> mirror;
+  if (settings_.newtonMirror) mirror = MirrorSymmetry::find(p, kMirrorTolerance * settings_.skin);
+  if (mirror) mirror->symmetrise(p);
   const PileEnergy exact(p, world_.law, world_.gravity);
   const Eigen::VectorXd& mass = exact.masses();
   // The shift's scale: a contact's k/m, (pi/(50 dt))^2 for the derived dt, a hundredth of it.
@@ -192,9 +214,29 @@ RelaxResult Simulation::relaxByNewton(const CheckCallback& onCheck) {
   };
 
   RelaxResult result;
-  DirectionSolver solver(settings_.cholesky, exact.sides());
+  // The linear algebra's space: the symmetric coordinates y (u = P y) while `symmetric` is set,
+  // with the block P^T H P and the masses P^T M P, or all the unknowns.
+  std::optional<MirrorBasis> symmetric;
+  if (mirror) symmetric.emplace(*mirror, Parity::Symmetric);
+  // AMD orders the half pile's block badly from a few ten thousand unknowns on: at L = 1000 its
+  // order takes 2.5 times METIS's work, at L = 400 1.8 times, which there costs less than METIS's
+  // own time (fill_ordering.hpp).
+  const auto orderingOf = [&](const std::optional<MirrorBasis>& half) {
+    return half && settings_.cholesky == CholeskyKind::Supernodal &&
+                   half->size() >= kNestedDissectionUnknowns
+               ? FillOrdering::NestedDissection
+               : FillOrdering::MinimumDegree;
+  };
+  auto solver = std::make_unique<DirectionSolver>(
+      settings_.cholesky, symmetric ? symmetric->sides() : exact.sides(), orderingOf(symmetric));
+  long retiredFactorisations = 0;  // of the solvers before `solver`
+  long retiredCgIterations = 0;
+  const auto factorisations = [&] { return retiredFactorisations + solver->factorisations(); };
+  const Eigen::VectorXd reducedMass =
+      symmetric ? symmetric->reduceDiagonal(mass) : Eigen::VectorXd();
   HessianPattern h;
-  long hPattern = -1;  // the neighbour-list build h was made for
+  SparseMatrix reducedH;  // P^T H P, lower triangle
+  long hPattern = -1;     // the neighbour-list build h was made for
   const auto assemble = [&](const Eigen::VectorXd& x, const HeldPairs& held) {
     if (hPattern != neighbors_.builds()) {
       h = HessianPattern{};  // the old pattern is freed before the new one is built
@@ -202,7 +244,37 @@ RelaxResult Simulation::relaxByNewton(const CheckCallback& onCheck) {
       hPattern = neighbors_.builds();
     }
     energy->hessian(x, neighbors_.pairs(), h, held);
+    if (symmetric) symmetric->project(h.lower, hPattern, reducedH);
   };
+  const auto system = [&]() -> SparseMatrix& { return symmetric ? reducedH : h.lower; };
+  const auto systemMass = [&]() -> const Eigen::VectorXd& {
+    return symmetric ? reducedMass : mass;
+  };
+  // At a symmetric state H is positive definite exactly when its symmetric and antisymmetric
+  // blocks are. Where one is not, the state is a saddle (or a minimum among the symmetric states
+  // alone), and the iteration goes on with the whole H.
+  const auto atMinimum = [&] {
+    if (symmetric && solver->factorise(reducedH, hPattern)) {
+      // The antisymmetric block has the symmetric one's pattern (each grain off the axis has
+      // both coordinates in either, each on it one), so it takes the same analysis.
+      MirrorBasis antisymmetric(*mirror, Parity::Antisymmetric);
+      SparseMatrix block;
+      antisymmetric.project(h.lower, hPattern, block);
+      if (!samePattern(block, reducedH)) {
+        throw std::logic_error("the mirror's two blocks differ in pattern");
+      }
+      if (solver->factorise(block, hPattern)) return true;
+    }
+    if (symmetric) {
+      symmetric.reset();
+      retiredFactorisations += solver->factorisations();
+      retiredCgIterations += solver->cgIterations();
+      solver = std::make_unique<DirectionSolver>(settings_.cholesky, exact.sides(),
+                                                 orderingOf(symmetric));
+    }
+    return solver->factorise(h.lower, hPattern);
+  };
+
   // The pairs the first step holds closed: from the untouched lattice the touching ones, from
   // an estimate those it expects closed (RelaxSettings::newtonClosedAtStart).
   const auto pairsToHold = [&](const Eigen::VectorXd& x) {
@@ -228,8 +300,8 @@ RelaxResult Simulation::relaxByNewton(const CheckCallback& onCheck) {
   long patternFactorised = -1;  // this neighbour-list build
   long factorisationsSeen = 0;
   const auto noteFactorisation = [&] {
-    if (solver.factorisations() == factorisationsSeen) return;
-    factorisationsSeen = solver.factorisations();
+    if (factorisations() == factorisationsSeen) return;
+    factorisationsSeen = factorisations();
     xFactorised = x;
     patternFactorised = hPattern;
   };
@@ -252,8 +324,9 @@ RelaxResult Simulation::relaxByNewton(const CheckCallback& onCheck) {
     result.last = check();
     result.residualFromPositions = result.last.maxResidual;
     result.last.maxResidual = result.newtonResiduals.back();
-    result.factorisations = solver.factorisations();
-    result.cgIterations = solver.cgIterations();
+    result.factorisations = factorisations();
+    result.cgIterations = retiredCgIterations + solver->cgIterations();
+    result.mirrorSymmetric = symmetric.has_value();
     return result;
   };
   while (true) {
@@ -287,7 +360,7 @@ RelaxResult Simulation::relaxByNewton(const CheckCallback& onCheck) {
     bool factorisedExact = false;  // H's factorisation is current: CG on it converges at once
     assemble(x, {});
     if (holding && !settings_.newtonFromLattice) {
-      factorisedExact = solver.factorise(h.lower, hPattern);
+      factorisedExact = solver->factorise(system(), hPattern);
       noteFactorisation();
       holding = !factorisedExact;
     }
@@ -297,7 +370,7 @@ RelaxResult Simulation::relaxByNewton(const CheckCallback& onCheck) {
     if (holding) assemble(x, held);
     if (residual < settings_.residual) {
       if (!settings_.newtonVerifyMinimum) return finish(RelaxEnding::Static);
-      if (solver.factorise(h.lower, hPattern)) {
+      if (atMinimum()) {
         result.minimumVerified = true;
         return finish(RelaxEnding::Static);
       }
@@ -306,11 +379,11 @@ RelaxResult Simulation::relaxByNewton(const CheckCallback& onCheck) {
       // shift that makes H + sigma M positive definite.
       // sigma within a factor 2 above -lambda_min, so that the iteration converges fast.
       double sigma = 1e-12 * baseShift;
-      while (!solver.factoriseShifted(h.lower, mass, sigma, hPattern)) sigma *= 2.0;
+      while (!solver->factoriseShifted(h.lower, mass, sigma, hPattern)) sigma *= 2.0;
       noteFactorisation();
       Eigen::VectorXd v = Eigen::VectorXd::LinSpaced(x.size(), 1.0, 2.0);
       for (int k = 0; k < kInverseIterations; ++k) {
-        v = solver.solve(mass.cwiseProduct(v));
+        v = solver->solve(mass.cwiseProduct(v));
         v /= v.cwiseAbs().maxCoeff();
       }
       // Step along +-v, doubling from a thousandth of the skin until Pi drops.
@@ -354,10 +427,13 @@ RelaxResult Simulation::relaxByNewton(const CheckCallback& onCheck) {
     // those iterations factorise at once.
     const double tolerance =
         std::min(1e-2, std::max(1e-2 * residual, 0.1 * settings_.residual / residual));
-    const Eigen::VectorXd d = solver.direction(
-        h.lower, hPattern, holding ? energy->gradient(x, neighbors_.pairs(), held) : g, tolerance,
-        factorisedExact || (residual < kCgResidual && fewContactsChanged()), mass,
+    const Eigen::VectorXd stepGradient =
+        holding ? energy->gradient(x, neighbors_.pairs(), held) : g;
+    const Eigen::VectorXd systemStep = solver->direction(
+        system(), hPattern, symmetric ? symmetric->reduce(stepGradient) : stepGradient, tolerance,
+        factorisedExact || (residual < kCgResidual && fewContactsChanged()), systemMass(),
         1e-6 * baseShift);
+    const Eigen::VectorXd d = symmetric ? symmetric->expand(systemStep) : systemStep;
     noteFactorisation();
     const double slope = g.dot(d);
     const double reference = *std::max_element(recent.begin(), recent.end());

@@ -46,6 +46,9 @@ struct RelaxSettings {
   /// Newton: at the end, factorise H to check that the state is a minimum, and leave a saddle.
   /// Off only for the smaller piles of a coarse start below pile L/2 (scenario/coarse_start.hpp).
   bool newtonVerifyMinimum = true;
+  /// Newton: a pile that is its own mirror image about x = 0 is solved in its symmetric
+  /// displacements while it stays symmetric (world/mirror_symmetry.hpp).
+  bool newtonMirror = true;
 };
 
 }  // namespace granpile

@@ -52,6 +52,9 @@ struct RelaxResult {
   std::vector<double> newtonResiduals;  ///< Newton: max |F_i|/(m_i g) at each iteration
   long negativeCurvatureEscapes = 0;    ///< Newton: saddles left along a negative curvature
   bool minimumVerified = false;         ///< Newton: the Hessian is positive definite at the end
+  /// Newton: the pile was its own mirror image, and the iteration ended in its symmetric
+  /// displacements (world/mirror_symmetry.hpp).
+  bool mirrorSymmetric = false;
   /// Newton: the first step held contacts closed (newton_relax.cpp): the touching ones of a
   /// lattice start, or those an estimate expects where its Hessian was not positive definite.
   bool heldAtStart = false;

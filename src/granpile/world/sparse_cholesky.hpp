@@ -15,13 +15,15 @@
 #include <memory>
 #include <span>
 
+#include "granpile/world/fill_ordering.hpp"
 #include "granpile/world/relax_settings.hpp"
 
 namespace granpile {
 
 class SparseCholesky {
  public:
-  explicit SparseCholesky(CholeskyKind kind);
+  /// With the fill-reducing `ordering` of its analyses (fill_ordering.hpp).
+  explicit SparseCholesky(CholeskyKind kind, FillOrdering ordering = FillOrdering::MinimumDegree);
   ~SparseCholesky();
   SparseCholesky(const SparseCholesky&) = delete;
   SparseCholesky& operator=(const SparseCholesky&) = delete;

@@ -12,8 +12,8 @@
 #include <vector>
 
 #include "granpile/core/parallel.hpp"
-#include "granpile/world/amd_ordering.hpp"
 #include "granpile/world/blas_setup.hpp"
+#include "granpile/world/fill_ordering.hpp"
 
 // BLAS and LAPACK (Fortran interface: each character argument has a hidden length).
 extern "C" {
@@ -199,7 +199,7 @@ struct SupernodalHalves::Half {
   Eigen::MatrixXd product;   // trailing trailing^T, lower triangle
 };
 
-SupernodalHalves::SupernodalHalves() = default;
+SupernodalHalves::SupernodalHalves(FillOrdering ordering) : ordering_(ordering) {}
 SupernodalHalves::~SupernodalHalves() = default;
 
 void SupernodalHalves::analyse(const SparseMatrix& lower, std::span<const std::int8_t> sides) {
@@ -215,12 +215,13 @@ void SupernodalHalves::analyse(const SparseMatrix& lower, std::span<const std::i
   }
   halves_.clear();
   halves_.push_back(std::make_unique<Half>());
-  // Each half's interior in the order AMD gives the whole matrix: eliminated in that order, with
-  // the separator last, the interior fills no more than in the whole factor; the separator's
-  // dense block, in both halves, adds the rest (at L = 1000 14 % more work than the whole
-  // factor, against 45 % with AMD on each half alone, 40 % more in one mirror half than in the
-  // other).
-  const std::vector<int> order = amdOrdering(n, lower.outerIndexPtr(), lower.innerIndexPtr());
+  // Each half's interior in the order the ordering gives the whole matrix: eliminated in that
+  // order, with the separator last, the interior fills no more than in the whole factor; the
+  // separator's dense block, in both halves, adds the rest (with AMD at L = 1000 14 % more work
+  // than the whole factor, against 45 % with AMD on each half alone, 40 % more in one mirror half
+  // than in the other).
+  const std::vector<int> order =
+      fillOrdering(ordering_, n, lower.outerIndexPtr(), lower.innerIndexPtr());
   std::vector<std::vector<int>> interior(2);
   separator_.clear();
   for (const int i : order) {

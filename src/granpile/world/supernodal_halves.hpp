@@ -19,6 +19,8 @@
 #include <utility>
 #include <vector>
 
+#include "granpile/world/fill_ordering.hpp"
+
 namespace granpile {
 
 class SupernodalHalves {
@@ -26,12 +28,13 @@ class SupernodalHalves {
   /// Matrices with fewer unknowns are not split: the separator's dense work would not pay.
   static constexpr Eigen::Index kSplitUnknowns = 20000;
 
-  SupernodalHalves();
+  explicit SupernodalHalves(FillOrdering ordering = FillOrdering::MinimumDegree);
   ~SupernodalHalves();
   SupernodalHalves(const SupernodalHalves&) = delete;
   SupernodalHalves& operator=(const SupernodalHalves&) = delete;
 
-  /// The separator, each half's fill-reducing ordering (AMD) and its factor's structure; `sides`
+  /// The separator, each half's fill-reducing ordering (the whole matrix's, restricted to the
+  /// half's interior) and its factor's structure; `sides`
   /// holds 0 or 1 per unknown, or is empty.
   void analyse(const Eigen::SparseMatrix<double>& lower, std::span<const std::int8_t> sides);
   /// Factorises `lower`, whose pattern was analysed; true when it is positive definite.
@@ -43,6 +46,7 @@ class SupernodalHalves {
 
  private:
   struct Half;
+  FillOrdering ordering_;
   std::vector<std::unique_ptr<Half>> halves_;
   std::vector<int> separator_;         // global indices, ascending: the Schur complement's order
   std::vector<int> separatorEntries_;  // H_SS's lower entries in `lower`'s values

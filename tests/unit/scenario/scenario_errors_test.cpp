@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <string>
+#include <tuple>
 
 #include "granpile/core/errors.hpp"
 #include "granpile/scenario/run_plan.hpp"
@@ -107,24 +108,30 @@ TEST(ScenarioPlan, DerivesStiffnessFromTheDesignOverlap) {
   EXPECT_NEAR(plan.settings.dt, plan.derived.contactTime / 50.0, 1e-18);
 }
 
+// The unknowns counted are those factorised: half of them in a mirror-symmetric pile, all of
+// them with relax.mirror_symmetry = false.
 TEST(ScenarioPlan, NewtonFactorisesSupernodallyFromTenThousandUnknowns) {
-  const auto kindAt = [](int L, const std::string& factorisation) {
-    const RunPlan plan = planRun(parseScenarioText(
-        "", "x", {"pile.L=" + std::to_string(L), "relax.factorisation=" + factorisation}));
+  const auto kindAt = [](int L, const std::string& factorisation, bool mirror) {
+    const RunPlan plan = planRun(
+        parseScenarioText("", "x",
+                          {"pile.L=" + std::to_string(L), "relax.factorisation=" + factorisation,
+                           std::string("relax.mirror_symmetry=") + (mirror ? "true" : "false")}));
     std::size_t unknowns = 0;
     for (std::size_t i = 0; i < plan.world.particles.size(); ++i) {
       unknowns += plan.world.particles.isFixed(i) ? 0 : 2;
     }
-    return std::pair{unknowns, plan.settings.cholesky};
+    return std::pair{mirror ? unknowns / 2 : unknowns, plan.settings.cholesky};
   };
-  const auto [below, smallKind] = kindAt(160, "\"auto\"");
-  EXPECT_LT(below, 10000u);
-  EXPECT_EQ(smallKind, CholeskyKind::Simplicial);
-  const auto [above, largeKind] = kindAt(190, "\"auto\"");
-  EXPECT_GE(above, 10000u);
-  EXPECT_EQ(largeKind, CholeskyKind::Supernodal);
-  EXPECT_EQ(kindAt(190, "\"simplicial\"").second, CholeskyKind::Simplicial);
-  EXPECT_EQ(kindAt(40, "\"supernodal\"").second, CholeskyKind::Supernodal);
+  for (const auto& [mirror, small, large] : {std::tuple{false, 160, 190}, {true, 230, 270}}) {
+    const auto [below, smallKind] = kindAt(small, "\"auto\"", mirror);
+    EXPECT_LT(below, 10000u) << mirror;
+    EXPECT_EQ(smallKind, CholeskyKind::Simplicial) << mirror;
+    const auto [above, largeKind] = kindAt(large, "\"auto\"", mirror);
+    EXPECT_GE(above, 10000u) << mirror;
+    EXPECT_EQ(largeKind, CholeskyKind::Supernodal) << mirror << " " << above;
+  }
+  EXPECT_EQ(kindAt(190, "\"simplicial\"", false).second, CholeskyKind::Simplicial);
+  EXPECT_EQ(kindAt(40, "\"supernodal\"", true).second, CholeskyKind::Supernodal);
 }
 
 TEST(ScenarioPlan, RestitutionGivesTheAnalyticDashpot) {

@@ -1,0 +1,218 @@
+#include "granpile/world/mirror_symmetry.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <utility>
+
+namespace granpile {
+namespace {
+
+bool imagesOfEachOther(const ParticleStore& p, std::size_t i, std::size_t j, double tolerance) {
+  if (p.radius[i] != p.radius[j] || p.mass[i] != p.mass[j] || p.isFixed(i) != p.isFixed(j)) {
+    return false;
+  }
+  const Vec2 a = p.position[i];
+  const Vec2 b = p.position[j];
+  // A fixed disk stays where it is, so its image must be exact for the state to stay symmetric.
+  if (p.isFixed(i)) return b.x == -a.x && b.z == a.z;
+  return std::abs(b.x + a.x) <= tolerance && std::abs(b.z - a.z) <= tolerance;
+}
+
+}  // namespace
+
+std::optional<MirrorSymmetry> MirrorSymmetry::find(const ParticleStore& p, double tolerance) {
+  const std::size_t n = p.size();
+  if (n == 0) return std::nullopt;
+  double cell = 0.0;  // the largest radius: a cell holds a few disks at most
+  for (std::size_t i = 0; i < n; ++i) {
+    if (p.isPolygon(i)) return std::nullopt;
+    cell = std::max(cell, p.radius[i]);
+  }
+  if (!(cell > tolerance)) return std::nullopt;
+  // The disks sorted by cell; an image is looked for in the 3 x 3 cells around (-x, z).
+  using Cell = std::pair<std::int64_t, std::int64_t>;
+  const auto cellOf = [&](double x, double z) {
+    return Cell{static_cast<std::int64_t>(std::floor(x / cell)),
+                static_cast<std::int64_t>(std::floor(z / cell))};
+  };
+  std::vector<std::pair<Cell, std::size_t>> sorted(n);
+  for (std::size_t i = 0; i < n; ++i) sorted[i] = {cellOf(p.position[i].x, p.position[i].z), i};
+  std::sort(sorted.begin(), sorted.end());
+  std::vector<std::size_t> imageParticle(n, n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Cell centre = cellOf(-p.position[i].x, p.position[i].z);
+    for (std::int64_t dx = -1; dx <= 1 && imageParticle[i] == n; ++dx) {
+      for (std::int64_t dz = -1; dz <= 1 && imageParticle[i] == n; ++dz) {
+        const Cell c{centre.first + dx, centre.second + dz};
+        auto it = std::lower_bound(sorted.begin(), sorted.end(), std::pair{c, std::size_t{0}});
+        for (; it != sorted.end() && it->first == c; ++it) {
+          if (imagesOfEachOther(p, i, it->second, tolerance)) {
+            imageParticle[i] = it->second;
+            break;
+          }
+        }
+      }
+    }
+    if (imageParticle[i] == n) return std::nullopt;
+  }
+  MirrorSymmetry mirror;
+  std::vector<std::size_t> grainOf(n, n);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (p.isFixed(i)) continue;
+    grainOf[i] = mirror.particle_.size();
+    mirror.particle_.push_back(i);
+    mirror.x_.push_back(p.position[i].x);
+  }
+  for (const std::size_t i : mirror.particle_) {
+    if (imageParticle[imageParticle[i]] != i) return std::nullopt;  // not one map
+    mirror.image_.push_back(grainOf[imageParticle[i]]);
+  }
+  return mirror;
+}
+
+void MirrorSymmetry::symmetrise(ParticleStore& p) const {
+  for (std::size_t g = 0; g < grains(); ++g) {
+    const std::size_t h = image_[g];
+    if (h < g) continue;
+    Vec2& a = p.position[particle_[g]];
+    Vec2& b = p.position[particle_[h]];
+    if (h == g) {
+      a.x = 0.0;
+      continue;
+    }
+    const Vec2 mean{0.5 * (a.x - b.x), 0.5 * (a.z + b.z)};
+    a = mean;
+    b = {-mean.x, mean.z};
+  }
+}
+
+MirrorBasis::MirrorBasis(const MirrorSymmetry& mirror, Parity parity)
+    : coordinate_(2 * mirror.grains(), -1), sign_(2 * mirror.grains(), 0) {
+  // The image's entry for (ux, uz): (-1, +1) symmetric, (+1, -1) antisymmetric.
+  const std::int8_t imageSign[2] = {static_cast<std::int8_t>(parity == Parity::Symmetric ? -1 : 1),
+                                    static_cast<std::int8_t>(parity == Parity::Symmetric ? 1 : -1)};
+  int next = 0;
+  for (std::size_t g = 0; g < mirror.grains(); ++g) {
+    const std::size_t h = mirror.image(g);
+    if (h < g) continue;
+    for (std::size_t c = 0; c < 2; ++c) {
+      // On the axis a component that its image negates is zero.
+      if (h == g && imageSign[c] < 0) continue;
+      coordinate_[2 * g + c] = next;
+      sign_[2 * g + c] = 1;
+      if (h != g) {
+        coordinate_[2 * h + c] = next;
+        sign_[2 * h + c] = imageSign[c];
+      }
+      distance_.push_back(std::abs(mirror.x()[g]));
+      ++next;
+    }
+  }
+  size_ = next;
+}
+
+Eigen::VectorXd MirrorBasis::reduce(const Eigen::VectorXd& v) const {
+  Eigen::VectorXd y = Eigen::VectorXd::Zero(size_);
+  for (std::size_t r = 0; r < coordinate_.size(); ++r) {
+    if (coordinate_[r] >= 0) y[coordinate_[r]] += sign_[r] * v[static_cast<Eigen::Index>(r)];
+  }
+  return y;
+}
+
+Eigen::VectorXd MirrorBasis::expand(const Eigen::VectorXd& y) const {
+  Eigen::VectorXd u(static_cast<Eigen::Index>(coordinate_.size()));
+  for (std::size_t r = 0; r < coordinate_.size(); ++r) {
+    u[static_cast<Eigen::Index>(r)] = coordinate_[r] >= 0 ? sign_[r] * y[coordinate_[r]] : 0.0;
+  }
+  return u;
+}
+
+Eigen::VectorXd MirrorBasis::reduceDiagonal(const Eigen::VectorXd& m) const {
+  Eigen::VectorXd d = Eigen::VectorXd::Zero(size_);
+  for (std::size_t r = 0; r < coordinate_.size(); ++r) {
+    if (coordinate_[r] >= 0) d[coordinate_[r]] += m[static_cast<Eigen::Index>(r)];
+  }
+  return d;
+}
+
+std::vector<std::int8_t> MirrorBasis::sides() const {
+  std::vector<double> sorted = distance_;
+  if (sorted.empty()) return {};
+  const auto middle = sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2);
+  std::nth_element(sorted.begin(), middle, sorted.end());
+  std::vector<std::int8_t> side(distance_.size());
+  for (std::size_t q = 0; q < side.size(); ++q) side[q] = distance_[q] >= *middle ? 1 : 0;
+  return side;
+}
+
+void MirrorBasis::project(const Eigen::SparseMatrix<double>& lower, long patternId,
+                          Eigen::SparseMatrix<double>& reduced) {
+  if (patternId != pattern_) {
+    buildPattern(lower, reduced);
+    pattern_ = patternId;
+  }
+  double* values = reduced.valuePtr();
+  std::fill(values, values + reduced.nonZeros(), 0.0);
+  const double* from = lower.valuePtr();
+  for (std::size_t e = 0; e < slot_.size(); ++e) {
+    if (slot_[e] >= 0) values[slot_[e]] += weight_[e] * from[e];
+  }
+}
+
+void MirrorBasis::buildPattern(const Eigen::SparseMatrix<double>& lower,
+                               Eigen::SparseMatrix<double>& reduced) {
+  // Each entry (r, c) of H's lower triangle, with its transpose, lands on (A, B) and (B, A),
+  // A and B the coordinates of r and c: in P^T H P's lower triangle once at (max, min), twice on
+  // the diagonal where A = B but r != c.
+  const Eigen::Index nnz = lower.nonZeros();
+  slot_.assign(static_cast<std::size_t>(nnz), -1);
+  weight_.assign(static_cast<std::size_t>(nnz), 0.0);
+  std::vector<int> count(static_cast<std::size_t>(size_) + 1, 0);
+  std::vector<std::pair<int, int>> target(static_cast<std::size_t>(nnz), {-1, -1});  // (col, row)
+  for (Eigen::Index c = 0; c < lower.outerSize(); ++c) {
+    for (Eigen::SparseMatrix<double>::InnerIterator it(lower, c); it; ++it) {
+      const auto e = static_cast<std::size_t>(&it.value() - lower.valuePtr());
+      const int a = coordinate_[static_cast<std::size_t>(it.row())];
+      const int b = coordinate_[static_cast<std::size_t>(c)];
+      if (a < 0 || b < 0) continue;
+      target[e] = {std::min(a, b), std::max(a, b)};
+      weight_[e] = sign_[static_cast<std::size_t>(it.row())] * sign_[static_cast<std::size_t>(c)] *
+                   (a == b && it.row() != c ? 2.0 : 1.0);
+      ++count[static_cast<std::size_t>(target[e].first) + 1];
+    }
+  }
+  // The entries by column (a counting sort), then each column's rows sorted and merged.
+  std::vector<int> start(count.begin(), count.end());
+  for (std::size_t k = 1; k < start.size(); ++k) start[k] += start[k - 1];
+  std::vector<std::pair<int, int>> byColumn(static_cast<std::size_t>(start.back()));  // (row, e)
+  std::vector<int> next(start.begin(), start.end() - 1);
+  for (std::size_t e = 0; e < target.size(); ++e) {
+    if (target[e].first < 0) continue;
+    byColumn[static_cast<std::size_t>(next[static_cast<std::size_t>(target[e].first)]++)] = {
+        target[e].second, static_cast<int>(e)};
+  }
+  target = {};
+  std::vector<int> outer(static_cast<std::size_t>(size_) + 1, 0);
+  std::vector<int> inner;
+  inner.reserve(byColumn.size() / 2);
+  for (Eigen::Index b = 0; b < size_; ++b) {
+    const auto first = byColumn.begin() + start[static_cast<std::size_t>(b)];
+    const auto last = byColumn.begin() + start[static_cast<std::size_t>(b) + 1];
+    std::sort(first, last);
+    for (auto it = first; it != last; ++it) {
+      if (inner.size() == static_cast<std::size_t>(outer[static_cast<std::size_t>(b)]) ||
+          inner.back() != it->first) {
+        inner.push_back(it->first);
+      }
+      slot_[static_cast<std::size_t>(it->second)] = static_cast<int>(inner.size()) - 1;
+    }
+    outer[static_cast<std::size_t>(b) + 1] = static_cast<int>(inner.size());
+  }
+  reduced = Eigen::SparseMatrix<double>(size_, size_);
+  reduced.resizeNonZeros(static_cast<Eigen::Index>(inner.size()));
+  std::copy(outer.begin(), outer.end(), reduced.outerIndexPtr());
+  std::copy(inner.begin(), inner.end(), reduced.innerIndexPtr());
+}
+
+}  // namespace granpile
