@@ -156,7 +156,7 @@ void MirrorBasis::project(const Eigen::SparseMatrix<double>& lower, long pattern
   std::fill(values, values + reduced.nonZeros(), 0.0);
   const double* from = lower.valuePtr();
   for (std::size_t e = 0; e < slot_.size(); ++e) {
-    if (slot_[e] >= 0) values[slot_[e]] += weight_[e] * from[e];
+    if (slot_[e] >= 0) values[slot_[e]] += static_cast<double>(weight_[e]) * from[e];
   }
 }
 
@@ -167,7 +167,7 @@ void MirrorBasis::buildPattern(const Eigen::SparseMatrix<double>& lower,
   // the diagonal where A = B but r != c.
   const Eigen::Index nnz = lower.nonZeros();
   slot_.assign(static_cast<std::size_t>(nnz), -1);
-  weight_.assign(static_cast<std::size_t>(nnz), 0.0);
+  weight_.assign(static_cast<std::size_t>(nnz), 0);
   std::vector<int> count(static_cast<std::size_t>(size_) + 1, 0);
   std::vector<std::pair<int, int>> target(static_cast<std::size_t>(nnz), {-1, -1});  // (col, row)
   for (Eigen::Index c = 0; c < lower.outerSize(); ++c) {
@@ -177,8 +177,9 @@ void MirrorBasis::buildPattern(const Eigen::SparseMatrix<double>& lower,
       const int b = coordinate_[static_cast<std::size_t>(c)];
       if (a < 0 || b < 0) continue;
       target[e] = {std::min(a, b), std::max(a, b)};
-      weight_[e] = sign_[static_cast<std::size_t>(it.row())] * sign_[static_cast<std::size_t>(c)] *
-                   (a == b && it.row() != c ? 2.0 : 1.0);
+      weight_[e] = static_cast<std::int8_t>(sign_[static_cast<std::size_t>(it.row())] *
+                                            sign_[static_cast<std::size_t>(c)] *
+                                            (a == b && it.row() != c ? 2 : 1));
       ++count[static_cast<std::size_t>(target[e].first) + 1];
     }
   }

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <cmath>
 #include <optional>
@@ -16,6 +17,7 @@
 #include "granpile/neighbor/verlet_list.hpp"
 #include "granpile/scenario/run_plan.hpp"
 #include "granpile/scenario/scenario_parser.hpp"
+#include "granpile/world/fill_ordering.hpp"
 #include "granpile/world/pile_energy.hpp"
 
 namespace granpile {
@@ -206,6 +208,45 @@ TEST_F(MirrorBlocks, SplitTheHalfPileInTwoByDistanceFromTheAxis) {
   const auto ones = std::count(sides.begin(), sides.end(), 1);
   EXPECT_GT(ones, basis.size() / 4);
   EXPECT_LT(ones, 3 * basis.size() / 4);
+}
+
+// Why a large half pile is ordered by METIS (fill_ordering.hpp): on the L = 400 pile's symmetric
+// block its factor holds 0.79 of AMD's entries (1.48e6 against 1.89e6).
+TEST(FillOrdering, GivesTheHalfPileLessFillByNestedDissectionThanByMinimumDegree) {
+  const RunPlan plan = paperPile(400);
+  const ParticleStore& p = plan.world.particles;
+  const auto mirror = MirrorSymmetry::find(p, 0.0);
+  ASSERT_TRUE(mirror.has_value());
+  const PileEnergy energy(p, plan.world.law, plan.world.gravity);
+  VerletList list(plan.settings.skin);
+  list.update(p);
+  HessianPattern h = energy.hessianPattern(list.pairs());
+  const Eigen::VectorXd u = Eigen::VectorXd::Zero(energy.dofs());
+  const std::vector<char> touching =
+      energy.pairsCloserThan(u, list.pairs(), 1e-6 * plan.settings.skin);
+  energy.hessian(u, list.pairs(), h, {touching, plan.derived.linearStiffness});
+  MirrorBasis basis(*mirror, Parity::Symmetric);
+  Eigen::SparseMatrix<double> block;
+  basis.project(h.lower, 0, block);
+  const auto entries = [&](FillOrdering kind) {
+    const std::vector<int> order = fillOrdering(kind, static_cast<int>(block.rows()),
+                                                block.outerIndexPtr(), block.innerIndexPtr());
+    std::vector<int> sorted = order;
+    std::sort(sorted.begin(), sorted.end());
+    for (std::size_t k = 0; k < sorted.size(); ++k) EXPECT_EQ(sorted[k], static_cast<int>(k));
+    Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> inverse(block.rows());
+    std::copy(order.begin(), order.end(), inverse.indices().data());
+    Eigen::SparseMatrix<double> permuted(block.rows(), block.cols());
+    permuted.selfadjointView<Eigen::Lower>() =
+        block.selfadjointView<Eigen::Lower>().twistedBy(inverse.inverse());
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::NaturalOrdering<int>> f(
+        permuted);
+    EXPECT_EQ(f.info(), Eigen::Success);
+    return static_cast<double>(f.matrixL().nestedExpression().nonZeros());
+  };
+  const double metis = entries(FillOrdering::NestedDissection);
+  const double amd = entries(FillOrdering::MinimumDegree);
+  EXPECT_LT(metis, 0.85 * amd) << metis << " against " << amd;
 }
 
 }  // namespace
