@@ -24,33 +24,48 @@ bool imagesOfEachOther(const ParticleStore& p, std::size_t i, std::size_t j, dou
 std::optional<MirrorSymmetry> MirrorSymmetry::find(const ParticleStore& p, double tolerance) {
   const std::size_t n = p.size();
   if (n == 0) return std::nullopt;
-  double cell = 0.0;  // the largest radius: a cell holds a few disks at most
+  double reach = 0.0, halfWidth = 0.0;
+  double bottom = p.position[0].z, top = bottom;
   for (std::size_t i = 0; i < n; ++i) {
     if (p.isPolygon(i)) return std::nullopt;
-    cell = std::max(cell, p.radius[i]);
+    reach = std::max(reach, 2.0 * p.radius[i]);
+    halfWidth = std::max(halfWidth, std::abs(p.position[i].x));
+    bottom = std::min(bottom, p.position[i].z);
+    top = std::max(top, p.position[i].z);
   }
-  if (!(cell > tolerance)) return std::nullopt;
-  // The disks sorted by cell; an image is looked for in the 3 x 3 cells around (-x, z).
-  using Cell = std::pair<std::int64_t, std::int64_t>;
+  if (!(reach > 2.0 * tolerance)) return std::nullopt;
+  // A grid of cells over the box [-halfWidth, halfWidth] x [bottom, top], symmetric about the
+  // axis, a diameter wide at least (a cell holds a few disks) and about n cells at most; an image
+  // is looked for in the 3 x 3 cells around (-x, z).
+  const double cell =
+      std::max(reach, std::sqrt(2.0 * halfWidth * (top - bottom) / static_cast<double>(n)));
+  const auto columns = static_cast<std::int64_t>(2.0 * halfWidth / cell) + 1;
+  const auto rows = static_cast<std::int64_t>((top - bottom) / cell) + 1;
   const auto cellOf = [&](double x, double z) {
-    return Cell{static_cast<std::int64_t>(std::floor(x / cell)),
-                static_cast<std::int64_t>(std::floor(z / cell))};
+    return std::pair{
+        std::clamp(static_cast<std::int64_t>((x + halfWidth) / cell), std::int64_t{0}, columns - 1),
+        std::clamp(static_cast<std::int64_t>((z - bottom) / cell), std::int64_t{0}, rows - 1)};
   };
-  std::vector<std::pair<Cell, std::size_t>> sorted(n);
-  for (std::size_t i = 0; i < n; ++i) sorted[i] = {cellOf(p.position[i].x, p.position[i].z), i};
-  std::sort(sorted.begin(), sorted.end());
+  std::vector<std::size_t> start(static_cast<std::size_t>(columns * rows) + 1, 0);
+  std::vector<std::size_t> cellIndex(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto [cx, cz] = cellOf(p.position[i].x, p.position[i].z);
+    cellIndex[i] = static_cast<std::size_t>(cz * columns + cx);
+    ++start[cellIndex[i] + 1];
+  }
+  for (std::size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
+  std::vector<std::size_t> byCell(n);
+  std::vector<std::size_t> next(start.begin(), start.end() - 1);
+  for (std::size_t i = 0; i < n; ++i) byCell[next[cellIndex[i]]++] = i;
   std::vector<std::size_t> imageParticle(n, n);
   for (std::size_t i = 0; i < n; ++i) {
-    const Cell centre = cellOf(-p.position[i].x, p.position[i].z);
-    for (std::int64_t dx = -1; dx <= 1 && imageParticle[i] == n; ++dx) {
-      for (std::int64_t dz = -1; dz <= 1 && imageParticle[i] == n; ++dz) {
-        const Cell c{centre.first + dx, centre.second + dz};
-        auto it = std::lower_bound(sorted.begin(), sorted.end(), std::pair{c, std::size_t{0}});
-        for (; it != sorted.end() && it->first == c; ++it) {
-          if (imagesOfEachOther(p, i, it->second, tolerance)) {
-            imageParticle[i] = it->second;
-            break;
-          }
+    const auto [cx, cz] = cellOf(-p.position[i].x, p.position[i].z);
+    for (std::int64_t z = std::max<std::int64_t>(cz - 1, 0); z <= std::min(cz + 1, rows - 1); ++z) {
+      for (std::int64_t x = std::max<std::int64_t>(cx - 1, 0); x <= std::min(cx + 1, columns - 1);
+           ++x) {
+        const auto c = static_cast<std::size_t>(z * columns + x);
+        for (std::size_t k = start[c]; k < start[c + 1] && imageParticle[i] == n; ++k) {
+          if (imagesOfEachOther(p, i, byCell[k], tolerance)) imageParticle[i] = byCell[k];
         }
       }
     }

@@ -75,6 +75,12 @@ TEST(MirrorSymmetry, FindsNoneWhereAGrainBreaksTheSymmetry) {
     EXPECT_FALSE(MirrorSymmetry::find(p, 1e-6).has_value());
   }
   {
+    // The mirror is about x = 0: the same pile moved sideways has none.
+    ParticleStore p = plan.world.particles;
+    for (Vec2& x : p.position) x.x += 1e-4;
+    EXPECT_FALSE(MirrorSymmetry::find(p, 1e-6).has_value());
+  }
+  {
     // A fixed disk cannot be moved onto its image, so it must be one already, bit for bit.
     ParticleStore p = plan.world.particles;
     p.position[0].x = std::nextafter(p.position[0].x, 0.0);
