@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <stdexcept>
 #include <utility>
 
 namespace granpile {
@@ -175,27 +176,52 @@ void MirrorBasis::project(const Eigen::SparseMatrix<double>& lower, long pattern
   }
 }
 
-void MirrorBasis::buildPattern(const Eigen::SparseMatrix<double>& lower,
-                               Eigen::SparseMatrix<double>& reduced) {
+std::pair<std::pair<int, int>, std::int8_t> MirrorBasis::target(Eigen::Index r,
+                                                                Eigen::Index c) const {
   // Each entry (r, c) of H's lower triangle, with its transpose, lands on (A, B) and (B, A),
   // A and B the coordinates of r and c: in P^T H P's lower triangle once at (max, min), twice on
   // the diagonal where A = B but r != c.
+  const int a = coordinate_[static_cast<std::size_t>(r)];
+  const int b = coordinate_[static_cast<std::size_t>(c)];
+  if (a < 0 || b < 0) return {{-1, -1}, 0};
+  const int factor = sign_[static_cast<std::size_t>(r)] * sign_[static_cast<std::size_t>(c)] *
+                     (a == b && r != c ? 2 : 1);
+  return {{std::min(a, b), std::max(a, b)}, static_cast<std::int8_t>(factor)};
+}
+
+void MirrorBasis::projectInto(const Eigen::SparseMatrix<double>& lower,
+                              Eigen::SparseMatrix<double>& reduced) const {
+  double* values = reduced.valuePtr();
+  std::fill(values, values + reduced.nonZeros(), 0.0);
+  const int* inner = reduced.innerIndexPtr();
+  for (Eigen::Index c = 0; c < lower.outerSize(); ++c) {
+    for (Eigen::SparseMatrix<double>::InnerIterator it(lower, c); it; ++it) {
+      const auto [place, factor] = target(it.row(), c);
+      if (place.first < 0) continue;
+      const int* first = inner + reduced.outerIndexPtr()[place.first];
+      const int* last = inner + reduced.outerIndexPtr()[place.first + 1];
+      const int* at = std::lower_bound(first, last, place.second);
+      if (at == last || *at != place.second) {
+        throw std::logic_error("the mirror block's pattern lacks an entry of the other parity's");
+      }
+      values[at - inner] += static_cast<double>(factor) * it.value();
+    }
+  }
+}
+
+void MirrorBasis::buildPattern(const Eigen::SparseMatrix<double>& lower,
+                               Eigen::SparseMatrix<double>& reduced) {
   const Eigen::Index nnz = lower.nonZeros();
   slot_.assign(static_cast<std::size_t>(nnz), -1);
   weight_.assign(static_cast<std::size_t>(nnz), 0);
   std::vector<int> count(static_cast<std::size_t>(size_) + 1, 0);
-  std::vector<std::pair<int, int>> target(static_cast<std::size_t>(nnz), {-1, -1});  // (col, row)
   for (Eigen::Index c = 0; c < lower.outerSize(); ++c) {
     for (Eigen::SparseMatrix<double>::InnerIterator it(lower, c); it; ++it) {
       const auto e = static_cast<std::size_t>(&it.value() - lower.valuePtr());
-      const int a = coordinate_[static_cast<std::size_t>(it.row())];
-      const int b = coordinate_[static_cast<std::size_t>(c)];
-      if (a < 0 || b < 0) continue;
-      target[e] = {std::min(a, b), std::max(a, b)};
-      weight_[e] = static_cast<std::int8_t>(sign_[static_cast<std::size_t>(it.row())] *
-                                            sign_[static_cast<std::size_t>(c)] *
-                                            (a == b && it.row() != c ? 2 : 1));
-      ++count[static_cast<std::size_t>(target[e].first) + 1];
+      const auto [place, factor] = target(it.row(), c);
+      if (place.first < 0) continue;
+      weight_[e] = factor;
+      ++count[static_cast<std::size_t>(place.first) + 1];
     }
   }
   // The entries by column (a counting sort), then each column's rows sorted and merged.
@@ -203,12 +229,14 @@ void MirrorBasis::buildPattern(const Eigen::SparseMatrix<double>& lower,
   for (std::size_t k = 1; k < start.size(); ++k) start[k] += start[k - 1];
   std::vector<std::pair<int, int>> byColumn(static_cast<std::size_t>(start.back()));  // (row, e)
   std::vector<int> next(start.begin(), start.end() - 1);
-  for (std::size_t e = 0; e < target.size(); ++e) {
-    if (target[e].first < 0) continue;
-    byColumn[static_cast<std::size_t>(next[static_cast<std::size_t>(target[e].first)]++)] = {
-        target[e].second, static_cast<int>(e)};
+  for (Eigen::Index c = 0; c < lower.outerSize(); ++c) {
+    for (Eigen::SparseMatrix<double>::InnerIterator it(lower, c); it; ++it) {
+      const std::pair<int, int> place = target(it.row(), c).first;
+      if (place.first < 0) continue;
+      byColumn[static_cast<std::size_t>(next[static_cast<std::size_t>(place.first)]++)] = {
+          place.second, static_cast<int>(&it.value() - lower.valuePtr())};
+    }
   }
-  target = {};
   std::vector<int> outer(static_cast<std::size_t>(size_) + 1, 0);
   std::vector<int> inner;
   inner.reserve(byColumn.size() / 2);

@@ -17,6 +17,7 @@
 #include <Eigen/SparseCore>
 #include <cstdint>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "granpile/core/particle_store.hpp"
@@ -74,9 +75,16 @@ class MirrorBasis {
   /// The reduced pattern is built again only when `patternId` changes.
   void project(const Eigen::SparseMatrix<double>& lower, long patternId,
                Eigen::SparseMatrix<double>& reduced);
+  /// The same into `reduced` as it is, whose pattern must hold P^T H P's (the other parity's
+  /// block has the same pattern); throws std::logic_error where an entry has no place in it.
+  void projectInto(const Eigen::SparseMatrix<double>& lower,
+                   Eigen::SparseMatrix<double>& reduced) const;
 
  private:
   void buildPattern(const Eigen::SparseMatrix<double>& lower, Eigen::SparseMatrix<double>& reduced);
+  // Where H's entry (r, c) lands in P^T H P's lower triangle, (column, row), and its factor
+  // there; column -1 where it lands nowhere.
+  std::pair<std::pair<int, int>, std::int8_t> target(Eigen::Index r, Eigen::Index c) const;
 
   Eigen::Index size_ = 0;
   std::vector<int> coordinate_;    // per unknown: its coordinate in y, or -1

@@ -38,7 +38,6 @@
 #include <memory>
 #include <numbers>
 #include <optional>
-#include <stdexcept>
 #include <unordered_set>
 #include <utility>
 
@@ -172,12 +171,6 @@ class DirectionSolver {
   long skipBackoff_ = 0;    // how many the last failure of a quarter set
 };
 
-bool samePattern(const SparseMatrix& a, const SparseMatrix& b) {
-  return a.rows() == b.rows() && a.nonZeros() == b.nonZeros() &&
-         std::equal(a.outerIndexPtr(), a.outerIndexPtr() + a.outerSize() + 1, b.outerIndexPtr()) &&
-         std::equal(a.innerIndexPtr(), a.innerIndexPtr() + a.nonZeros(), b.innerIndexPtr());
-}
-
 }  // namespace
 
 RelaxResult Simulation::relaxByNewton(const CheckCallback& onCheck) {
@@ -197,10 +190,12 @@ RelaxResult Simulation::relaxByNewton(const CheckCallback& onCheck) {
   // A nonlinear law's stiffness vanishes at zero overlap, so Newton from the untouched lattice
   // overshoots contact after contact. The linear law with that stiffness first finds nearly the
   // right contact set and displacements; the true law then starts from there.
-  const PileEnergy linear(p, LinearLaw({touching, 0.0}), world_.gravity);
-  const PileEnergy* energy =
-      settings_.newtonFromLattice && !std::holds_alternative<LinearLaw>(world_.law) ? &linear
-                                                                                    : &exact;
+  // (Built only then: at L = 3000 each PileEnergy holds 90 MB.)
+  std::optional<PileEnergy> linear;
+  if (settings_.newtonFromLattice && !std::holds_alternative<LinearLaw>(world_.law)) {
+    linear.emplace(p, LinearLaw({touching, 0.0}), world_.gravity);
+  }
+  const PileEnergy* energy = linear ? &*linear : &exact;
   const auto residualOf = [&](const Eigen::VectorXd& g) {
     double worst = 0.0;
     for (Eigen::Index k = 0; k < g.size(); k += 2) {
@@ -256,14 +251,10 @@ RelaxResult Simulation::relaxByNewton(const CheckCallback& onCheck) {
   const auto atMinimum = [&] {
     if (symmetric && solver->factorise(reducedH, hPattern)) {
       // The antisymmetric block has the symmetric one's pattern (each grain off the axis has
-      // both coordinates in either, each on it one), so it takes the same analysis.
-      MirrorBasis antisymmetric(*mirror, Parity::Antisymmetric);
-      SparseMatrix block;
-      antisymmetric.project(h.lower, hPattern, block);
-      if (!samePattern(block, reducedH)) {
-        throw std::logic_error("the mirror's two blocks differ in pattern");
-      }
-      if (solver->factorise(block, hPattern)) return true;
+      // both coordinates in either, each on it one), so it takes its place and its analysis:
+      // a second pattern and its work arrays held 0.5 GB more at L = 3000, next to the factor.
+      MirrorBasis(*mirror, Parity::Antisymmetric).projectInto(h.lower, reducedH);
+      if (solver->factorise(reducedH, hPattern)) return true;
     }
     if (symmetric) {
       symmetric.reset();

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -150,7 +151,8 @@ TEST_F(MirrorBlocks, ProjectAsTheProductsWithP) {
                   .cwiseAbs()
                   .maxCoeff(),
               1e-20);
-    // Both parities share one pattern (newton_relax.cpp factorises both with one analysis).
+    // Both parities share one pattern (newton_relax.cpp factorises both with one analysis):
+    // each block projected into the other's pattern is the same product.
     if (pattern.rows() == 0) {
       pattern = block;
     } else {
@@ -159,8 +161,18 @@ TEST_F(MirrorBlocks, ProjectAsTheProductsWithP) {
                              pattern.innerIndexPtr()));
       EXPECT_TRUE(std::equal(block.outerIndexPtr(), block.outerIndexPtr() + block.outerSize() + 1,
                              pattern.outerIndexPtr()));
+      basis.projectInto(pattern_.lower, pattern);
+      const Eigen::MatrixXd into =
+          Eigen::MatrixXd(Eigen::SparseMatrix<double>(pattern.selfadjointView<Eigen::Lower>()));
+      EXPECT_LT((into - expected).cwiseAbs().maxCoeff(), 1e-12 * h_.cwiseAbs().maxCoeff());
     }
   }
+  // A pattern without one of the block's entries is refused.
+  MirrorBasis basis(*mirror_, Parity::Symmetric);
+  Eigen::SparseMatrix<double> block;
+  basis.project(pattern_.lower, 0, block);
+  block.prune([](Eigen::Index row, Eigen::Index col, double) { return row != col + 1; });
+  EXPECT_THROW(basis.projectInto(pattern_.lower, block), std::logic_error);
 }
 
 // At a symmetric state H commutes with the mirror, so the two blocks hold H's spectrum between
