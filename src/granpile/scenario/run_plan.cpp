@@ -293,7 +293,10 @@ RunPlan planRun(const ScenarioSpec& spec) {
   std::size_t unknowns = 0;
   for (std::size_t i = 0; i < p.size(); ++i) unknowns += p.isFixed(i) ? 0 : 2;
   // A mirror-symmetric pile factorises its symmetric half (world/mirror_symmetry.hpp).
-  if (plan.settings.newtonMirror && MirrorSymmetry::find(p, 0.0)) unknowns /= 2;
+  if (plan.settings.method == RelaxMethod::Newton && plan.settings.newtonMirror &&
+      MirrorSymmetry::find(p, 0.0)) {
+    unknowns /= 2;
+  }
   const std::string& kind = spec.relax.factorisation;
   plan.settings.cholesky =
       kind == "supernodal" || (kind == "auto" && unknowns >= kSupernodalUnknowns)

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "granpile/world/amd_ordering.hpp"
+#include "granpile/world/cholmod_view.hpp"
 
 namespace granpile {
 namespace {
@@ -91,17 +92,9 @@ CompressedGraph compress(int n, const int* columnStarts, const int* rows) {
 std::vector<int> metisOnGraph(int n, const int* columnStarts, const int* rows) {
   std::vector<int> order(static_cast<std::size_t>(n));
   if (n == 0) return order;
-  cholmod_sparse a{};
-  a.nrow = a.ncol = static_cast<std::size_t>(n);
-  a.nzmax = static_cast<std::size_t>(columnStarts[n]);
-  a.p = const_cast<int*>(columnStarts);  // NOLINT(cppcoreguidelines-pro-type-const-cast): read only
-  a.i = const_cast<int*>(rows);          // NOLINT(cppcoreguidelines-pro-type-const-cast)
-  a.stype = -1;
-  a.itype = CHOLMOD_INT;
-  a.xtype = CHOLMOD_PATTERN;
-  a.dtype = CHOLMOD_DOUBLE;
-  a.sorted = 1;
-  a.packed = 1;
+  // CHOLMOD's matrix has no const members; cholmod_metis only reads it.
+  cholmod_sparse a = lowerView(n, const_cast<int*>(columnStarts),  // NOLINT(*-const-cast)
+                               const_cast<int*>(rows), nullptr);   // NOLINT(*-const-cast)
   cholmod_common c;
   cholmod_start(&c);
   c.print = 0;

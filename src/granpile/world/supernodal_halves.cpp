@@ -13,6 +13,7 @@
 
 #include "granpile/core/parallel.hpp"
 #include "granpile/world/blas_setup.hpp"
+#include "granpile/world/cholmod_view.hpp"
 #include "granpile/world/fill_ordering.hpp"
 
 // BLAS and LAPACK (Fortran interface: each character argument has a hidden length).
@@ -29,22 +30,6 @@ namespace granpile {
 namespace {
 
 using SparseMatrix = Eigen::SparseMatrix<double>;
-
-cholmod_sparse lowerView(int n, int* columns, int* rows, double* values) {
-  cholmod_sparse a{};
-  a.nrow = a.ncol = static_cast<std::size_t>(n);
-  a.nzmax = static_cast<std::size_t>(columns[n]);
-  a.p = columns;
-  a.i = rows;
-  a.x = values;
-  a.stype = -1;  // the lower triangle
-  a.itype = CHOLMOD_INT;
-  a.xtype = CHOLMOD_REAL;
-  a.dtype = CHOLMOD_DOUBLE;
-  a.sorted = 1;
-  a.packed = 1;
-  return a;
-}
 
 cholmod_dense vectorView(Eigen::VectorXd& v) {
   cholmod_dense d{};

@@ -114,7 +114,8 @@ TEST(ScenarioPlan, NewtonFactorisesSupernodallyFromTenThousandUnknowns) {
   const auto kindAt = [](int L, const std::string& factorisation, bool mirror) {
     const RunPlan plan = planRun(
         parseScenarioText("", "x",
-                          {"pile.L=" + std::to_string(L), "relax.factorisation=" + factorisation,
+                          {"pile.L=" + std::to_string(L), "relax.method=\"newton\"",
+                           "relax.factorisation=" + factorisation,
                            std::string("relax.mirror_symmetry=") + (mirror ? "true" : "false")}));
     std::size_t unknowns = 0;
     for (std::size_t i = 0; i < plan.world.particles.size(); ++i) {
