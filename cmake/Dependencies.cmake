@@ -5,6 +5,18 @@ find_package(fmt REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED)
+find_package(Threads REQUIRED)
+# granpile's parallel regions, and CHOLMOD's inside its supernodal factorisation, run on LLVM's
+# OpenMP runtime (Debian's libomp-14-dev), which also serves the GOMP_* entry points that GCC and
+# Debian's libcholmod call. GCC's libgomp ends every parallel region, even one that runs on a single
+# thread, with a futex system call. CHOLMOD opens such regions for each of its larger supernodes,
+# and on a virtual machine whose system calls cost about a microsecond that was a third of an
+# L = 1000 Newton run (docs/performance.md). The runtime is linked before CHOLMOD, so that these
+# symbols resolve to it and libgomp, which CHOLMOD still loads, stays unused.
+find_library(LLVM_OPENMP_LIBRARY omp PATHS /usr/lib/llvm-14/lib REQUIRED)
+add_library(granpile_openmp INTERFACE)
+target_compile_options(granpile_openmp INTERFACE ${OpenMP_CXX_FLAGS})
+target_link_libraries(granpile_openmp INTERFACE ${LLVM_OPENMP_LIBRARY} Threads::Threads)
 if(GRANPILE_BUILD_TESTS)
   find_package(GTest REQUIRED)
 endif()

@@ -1,14 +1,18 @@
 // parallelMax: the exact maximum, whatever the thread count and the loop length. parallelTasks:
-// each task once, on threads of their own where there are two, with OpenMP inactive inside.
+// each task once, on threads of their own where there are two, with OpenMP inactive inside. The
+// OpenMP runtime behind granpile's regions and CHOLMOD's is LLVM's (cmake/Dependencies.cmake).
 
 #include "granpile/core/parallel.hpp"
 
+#include <dlfcn.h>
 #include <gtest/gtest.h>
 #include <omp.h>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
+#include <utility>
 #include <vector>
 
 namespace granpile {
@@ -58,6 +62,21 @@ TEST(ParallelTasks, RunEachTaskOnceOnItsOwnThreadWithOpenMpInactiveInside) {
     }
   }
   omp_set_num_threads(saved);
+}
+
+// The entry points that GCC's code and Debian's libcholmod call (CHOLMOD: GOMP_parallel of version
+// GOMP_4.0, omp_get_thread_num of OMP_1.0) resolve in the global scope, as the dynamic linker binds
+// them. They must land in LLVM's runtime, not in the libgomp that libcholmod also loads.
+TEST(OpenMpRuntime, ServesGranpileAndCholmodFromLlvmsLibomp) {
+  for (const auto& [name, version] :
+       {std::pair{"GOMP_parallel", "GOMP_4.0"}, std::pair{"omp_get_thread_num", "OMP_1.0"}}) {
+    void* entry = dlvsym(RTLD_DEFAULT, name, version);
+    ASSERT_NE(entry, nullptr) << name;
+    Dl_info info{};
+    ASSERT_NE(dladdr(entry, &info), 0) << name;
+    EXPECT_NE(std::string(info.dli_fname).find("libomp.so"), std::string::npos)
+        << name << " comes from " << info.dli_fname;
+  }
 }
 
 }  // namespace
