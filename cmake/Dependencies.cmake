@@ -8,11 +8,11 @@ find_package(OpenMP REQUIRED)
 find_package(Threads REQUIRED)
 # granpile's parallel regions, and CHOLMOD's inside its supernodal factorisation, run on LLVM's
 # OpenMP runtime (Debian's libomp-14-dev), which also serves the GOMP_* entry points that GCC and
-# Debian's libcholmod call. GCC's libgomp ends every parallel region, even one that runs on a single
-# thread, with a futex system call. CHOLMOD opens such regions for each of its larger supernodes,
-# and on a virtual machine whose system calls cost about a microsecond that was a third of an
-# L = 1000 Newton run (docs/performance.md). The runtime is linked before CHOLMOD, so that these
-# symbols resolve to it and libgomp, which CHOLMOD still loads, stays unused.
+# Debian's libcholmod call. GCC's libgomp ends every parallel region, even one that runs on a
+# single thread, with a futex system call. CHOLMOD opens such regions for each of its larger
+# supernodes; on a virtual machine whose system calls cost about a microsecond, an L = 1000 Newton
+# run took 0.55 of its time without them (docs/performance.md). The runtime is linked before
+# CHOLMOD, so that these symbols resolve to it; the libgomp that CHOLMOD still loads stays unused.
 find_library(LLVM_OPENMP_LIBRARY omp PATHS /usr/lib/llvm-14/lib REQUIRED)
 add_library(granpile_openmp INTERFACE)
 target_compile_options(granpile_openmp INTERFACE ${OpenMP_CXX_FLAGS})
