@@ -32,6 +32,8 @@ target_include_directories(granpile_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_features(granpile_core PUBLIC cxx_std_20)
 # No FMA contraction: results must not depend on what the compiler fuses.
 target_compile_options(granpile_core PUBLIC -ffp-contract=off)
+# granpile_openmp must come before SuiteSparse::CHOLMOD, so that CHOLMOD's OpenMP calls bind to
+# LLVM's runtime (cmake/Dependencies.cmake; tests/unit/core/parallel_test.cpp checks it).
 target_link_libraries(granpile_core PUBLIC fmt::fmt nlohmann_json::nlohmann_json granpile_openmp
                                      Eigen3::Eigen
                                      PRIVATE tomlplusplus::tomlplusplus SuiteSparse::CHOLMOD SuiteSparse::AMD

@@ -16,7 +16,9 @@ namespace {
 
 // The graph whose vertices are runs of consecutive unknowns with the same neighbours (a grain's
 // two unknowns: METIS on that graph took a quarter of its time on the unknowns' at L = 1000,
-// and a separator never splits such a run anyway), as the lower triangle of its pattern.
+// and a separator never splits such a run anyway), as the lower triangle of its pattern. It is
+// more general than amdOrdering's 2x2 blocks on purpose: in the mirror-symmetric half a grain on
+// the axis has one unknown, which those blocks do not allow (AMD then orders the unknowns).
 struct CompressedGraph {
   std::vector<int> first;  // vertex v's unknowns: first[v] .. first[v + 1] - 1
   std::vector<int> starts, rows;
