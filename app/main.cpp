@@ -63,15 +63,16 @@ struct CheckpointPolicy {
 
 // Relaxes one planned scenario into `out` (continuing from `resume` if given); returns the exit
 // status. A run cut short (aborted, or stopped by a signal) writes a checkpoint and its outputs
-// so far, marked not converged.
-int runAndWrite(const granpile::RunPlan& plan, const fs::path& out, const CheckpointPolicy& policy,
+// so far, marked not converged. The plan's particles go to the simulation (run_scenario.hpp).
+int runAndWrite(granpile::RunPlan run, const fs::path& out, const CheckpointPolicy& policy,
                 const granpile::SimulationState* resume = nullptr, double progressEvery = -1.0) {
   using namespace granpile;
+  const RunPlan plan = withoutParticles(run);  // what the hooks and messages read
   ProgressReporter progress(plan.settings, stderr, progressEvery);
   progress.phase(
       fmt::format("{}: {} law, L = {}, {} particles, dt = {:.3g} s, gamma = {:.3g} 1/s{}",
                   plan.spec.name, nameOf(plan.world.law), plan.pile.bottomCount,
-                  plan.world.particles.size(), plan.settings.dt, plan.settings.globalDamping,
+                  run.world.particles.size(), plan.settings.dt, plan.settings.globalDamping,
                   resume ? fmt::format(", resuming at step {}", resume->step) : ""));
   const auto checkpoint = [&](const SimulationState& state) {
     writeCheckpoint(policy.path, {plan.spec.source, plan.spec.text, plan.spec.overrides, state});
@@ -97,7 +98,7 @@ int runAndWrite(const granpile::RunPlan& plan, const fs::path& out, const Checkp
     progress.onCheck(c, bottomCount);
     return gSignal.load() == 0;
   };
-  RunOutcome outcome = runPlan(plan, hook, resume, coarseHook);
+  RunOutcome outcome = runPlan(std::move(run), hook, resume, coarseHook);
   const StateCheck& last = outcome.relax.last;
   int status = 0;
   switch (outcome.relax.ending) {
@@ -159,15 +160,15 @@ int runCommand(const RunOptions& o) {
   if (o.threads > 0) omp_set_num_threads(o.threads);
   std::optional<Checkpoint> resumed;
   if (!o.resume.empty()) resumed = readCheckpoint(o.resume);
-  const RunPlan plan =
-      planRun(resumed ? parseScenarioText(resumed->scenarioText, resumed->scenarioSource,
-                                          resumed->overrides)
-                      : parseScenarioFile(o.scenario, o.overrides));
+  RunPlan plan = planRun(resumed ? parseScenarioText(resumed->scenarioText, resumed->scenarioSource,
+                                                     resumed->overrides)
+                                 : parseScenarioFile(o.scenario, o.overrides));
   const fs::path out = o.out;
   const CheckpointPolicy policy{
       o.checkpoint.empty() ? out / "checkpoint.gpck" : fs::path(o.checkpoint), o.checkpointEvery};
   prepareOutputFolder(out);
-  return runAndWrite(plan, out, policy, resumed ? &resumed->state : nullptr, o.progressEvery);
+  return runAndWrite(std::move(plan), out, policy, resumed ? &resumed->state : nullptr,
+                     o.progressEvery);
 }
 
 int reproduceCommand(const fs::path& out, const std::string& scenarioDir) {
@@ -181,7 +182,7 @@ int reproduceCommand(const fs::path& out, const std::string& scenarioDir) {
   int worst = 0;
   for (std::size_t k = 0; k < plans.size(); ++k) {
     const fs::path dir = out / kPaperRuns[k];
-    worst = std::max(worst, runAndWrite(plans[k], dir, {dir / "checkpoint.gpck"}));
+    worst = std::max(worst, runAndWrite(std::move(plans[k]), dir, {dir / "checkpoint.gpck"}));
     if (gSignal.load() != 0) return worst;
   }
   fmt::print(stderr, "granpile: drawing the figures and the report\n");

@@ -53,4 +53,12 @@ RunPlan resolveRun(const ScenarioSpec& spec);
 /// resolveRun() plus the pile at rest: ready to run.
 RunPlan planRun(const ScenarioSpec& spec);
 
+/// The plan without its particles: what a run reports about itself, without a copy of the pile
+/// (at L = 3000, 120 MB).
+inline RunPlan withoutParticles(const RunPlan& plan) {
+  return {plan.spec, plan.pile,
+          World{{}, plan.world.law, plan.world.gravity, plan.world.baseHeight}, plan.settings,
+          plan.derived};
+}
+
 }  // namespace granpile

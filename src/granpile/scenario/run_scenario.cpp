@@ -18,25 +18,23 @@
 
 namespace granpile {
 
-RunOutcome runPlan(const RunPlan& plan, const RunHook& hook, const SimulationState* resume,
+RunOutcome runPlan(RunPlan plan, const RunHook& hook, const SimulationState* resume,
                    const CoarseCheck& onCoarseCheck) {
   RunOutcome out;
   const auto start = std::chrono::steady_clock::now();
-  RunPlan started = plan;
-  if (resume == nullptr) out.coarsePiles = startFromSmallerPile(started, onCoarseCheck);
-  // The simulation takes the started pile's particles, and the outcome's copy of the plan is made
-  // after the relaxation: at L = 3000 each copy of the particles is 120 MB.
-  Simulation sim(std::move(started.world), started.settings);
+  out.plan = withoutParticles(plan);  // the outcome holds the particles' final state
+  if (resume == nullptr) out.coarsePiles = startFromSmallerPile(plan, onCoarseCheck);
+  Simulation sim(std::move(plan.world), plan.settings);
   if (resume != nullptr) sim.restore(*resume);
   out.relax = sim.relax([&](const StateCheck& c) { return !hook || hook(c, sim); });
   out.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  out.plan = plan;
   out.particles = sim.world().particles;
   out.contacts = sim.contacts();
   out.neighborBuilds = sim.neighbors().builds();
   out.finalState = sim.state();
-  out.analysis = analysePile(out.particles, out.contacts,
-                             pileFrame(out.particles, plan.pile.diameter, plan.world.gravity));
+  out.analysis =
+      analysePile(out.particles, out.contacts,
+                  pileFrame(out.particles, out.plan.pile.diameter, out.plan.world.gravity));
   return out;
 }
 

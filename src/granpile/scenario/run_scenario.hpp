@@ -19,7 +19,7 @@ using RunHook = std::function<bool(const StateCheck&, const Simulation&)>;
 
 /// The result of one run, ready for output.
 struct RunOutcome {
-  RunPlan plan;                              ///< what was run
+  RunPlan plan;                              ///< what was run, without its particles
   ParticleStore particles;                   ///< final state
   RelaxResult relax;                         ///< how the relaxation ended
   std::vector<Contact> contacts;             ///< closed contacts of the final state
@@ -32,9 +32,11 @@ struct RunOutcome {
 
 /// Relaxes the plan's pile (calling `hook` at each check) and analyses the final state. With
 /// `resume`, continues from that state (from a checkpoint of the same plan) instead of rest.
-/// Newton's smaller piles (coarse_start.hpp) call `onCoarseCheck` instead.
-RunOutcome runPlan(const RunPlan& plan, const RunHook& hook = {},
-                   const SimulationState* resume = nullptr, const CoarseCheck& onCoarseCheck = {});
+/// Newton's smaller piles (coarse_start.hpp) call `onCoarseCheck` instead. The plan's particles
+/// become the simulation's: a caller that moves its plan in holds no copy of the pile while it
+/// relaxes (at L = 3000, 120 MB per copy).
+RunOutcome runPlan(RunPlan plan, const RunHook& hook = {}, const SimulationState* resume = nullptr,
+                   const CoarseCheck& onCoarseCheck = {});
 
 /// The scenario as JSON, unset optional values as null.
 nlohmann::json scenarioJson(const ScenarioSpec& spec);

@@ -91,9 +91,9 @@ class MirrorBasis {
   std::vector<std::int8_t> sign_;  // per unknown: its entry in P
   std::vector<double> distance_;   // per coordinate: |x| of its grains
   long pattern_ = -1;
-  std::vector<int> slot_;       // per entry of H's lower triangle: its place in `reduced`
-  std::vector<double> weight_;  // and its factor there: the signs, times 2 off H's diagonal
-                                // where both ends are the same coordinate
+  std::vector<int> slot_;            // per entry of H's lower triangle: its place in `reduced`
+  std::vector<std::int8_t> weight_;  // and its factor there: the signs, times 2 off H's diagonal
+                                     // where both ends are the same coordinate
 };
 
 }  // namespace granpile
