@@ -2,6 +2,7 @@
 // quadratic convergence, the same static state as Gear MD, and a saddle it must leave.
 
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
@@ -10,10 +11,12 @@
 #include <map>
 #include <numbers>
 #include <set>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "granpile/core/parallel.hpp"
 #include "granpile/neighbor/verlet_list.hpp"
 #include "granpile/scenario/run_scenario.hpp"
 #include "granpile/scenario/scenario_parser.hpp"
@@ -127,6 +130,60 @@ TEST(HessianPattern, HoldsEachGrainsAndEachCandidatePairsBlockOnceAtItsSlots) {
     EXPECT_EQ(stored[h.pairSlot[k][2]], Entry(hi + 1, lo));
     EXPECT_EQ(stored[h.pairSlot[k][3]], Entry(hi + 1, lo + 1));
   }
+}
+
+// Above kMinParallelLoop pairs the energy, gradient and Hessian run over a Verlet list's blocks,
+// the even ones at once and then the odd ones (core/pair_blocks.hpp). On an L = 150 pile (33 000
+// pairs) they agree with the same pairs taken in order as one block (the list reversed, which is
+// not sorted by i) to round-off, and give the same bits on one thread and on two.
+TEST(PileEnergy, SumsOverBlocksAsInOrderAndAlikeOnOneAndTwoThreads) {
+  const std::string path = std::string(GRANPILE_SOURCE_DIR) + "/scenarios/paper/hertz.toml";
+  const RunPlan plan = planRun(parseScenarioFile(path, {"pile.L=150"}));
+  const ParticleStore& p = plan.world.particles;
+  VerletList list(plan.settings.skin);
+  list.build(p);
+  ASSERT_GT(static_cast<std::ptrdiff_t>(list.pairs().size()), kMinParallelLoop);
+  ASSERT_GT(PairBlocks::of(list.pairs(), p.size()).count(), 2U);
+  ASSERT_EQ(
+      PairBlocks::of(std::vector<IndexPair>(list.pairs().rbegin(), list.pairs().rend()), p.size())
+          .count(),
+      1U);
+  const std::vector<IndexPair> reversed(list.pairs().rbegin(), list.pairs().rend());
+  const PileEnergy energy(p, plan.world.law, plan.world.gravity);
+  // Every grain pressed towards the axis and down by up to 1e-3 d0: thousands of contacts load.
+  Eigen::VectorXd u(energy.dofs());
+  for (Eigen::Index k = 0; k < u.size(); k += 2) {
+    u[k] = -1e-3 * plan.pile.diameter * std::sin(0.37 * static_cast<double>(k));
+    u[k + 1] = -1e-3 * plan.pile.diameter * std::abs(std::cos(0.21 * static_cast<double>(k)));
+  }
+  struct Sums {
+    double energy;
+    Eigen::VectorXd gradient;
+    Eigen::SparseMatrix<double> hessian;
+  };
+  const auto sums = [&](std::span<const IndexPair> pairs) {
+    HessianPattern h = energy.hessianPattern(pairs);
+    energy.hessian(u, pairs, h);
+    return Sums{energy.energy(u, pairs), energy.gradient(u, pairs), h.lower};
+  };
+  const Sums inOrder = sums(reversed);
+  std::vector<Sums> blocked;
+  const int saved = omp_get_max_threads();
+  for (const int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    blocked.push_back(sums(list.pairs()));
+  }
+  omp_set_num_threads(saved);
+  ASSERT_GT(inOrder.hessian.norm(), 0.0);
+  EXPECT_NEAR(blocked[0].energy, inOrder.energy, 1e-12 * std::abs(inOrder.energy));
+  EXPECT_LT((blocked[0].gradient - inOrder.gradient).norm(), 1e-12 * inOrder.gradient.norm());
+  EXPECT_LT((blocked[0].hessian - inOrder.hessian).norm(), 1e-12 * inOrder.hessian.norm());
+  EXPECT_EQ(blocked[0].energy, blocked[1].energy);
+  EXPECT_EQ(blocked[0].gradient, blocked[1].gradient);
+  EXPECT_EQ(Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(blocked[0].hessian.valuePtr(),
+                                                              blocked[0].hessian.nonZeros())),
+            Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(blocked[1].hessian.valuePtr(),
+                                                              blocked[1].hessian.nonZeros())));
 }
 
 std::set<std::pair<std::uint32_t, std::uint32_t>> contactSet(const RunOutcome& o) {

@@ -28,10 +28,17 @@ struct PairBlocks {
   std::vector<std::uint32_t> start;  ///< size blocks + 1
   std::size_t length = 1;  ///< particles per block: block b holds [b length, (b+1) length)
 
-  /// Cuts `pairs` (sorted by i, i < j) over `particleCount` particles.
+  /// Cuts `pairs` (sorted by i, i < j) over `particleCount` particles; a list that is not so
+  /// sorted is one block.
   static PairBlocks of(std::span<const IndexPair> pairs, std::size_t particleCount) {
     std::size_t span = 1;
-    for (const IndexPair pair : pairs) span = std::max<std::size_t>(span, pair.j - pair.i + 1);
+    for (std::size_t k = 0; k < pairs.size(); ++k) {
+      if (pairs[k].j <= pairs[k].i || (k > 0 && pairs[k].i < pairs[k - 1].i)) {
+        span = std::max<std::size_t>(1, particleCount);
+        break;
+      }
+      span = std::max<std::size_t>(span, pairs[k].j - pairs[k].i + 1);
+    }
     const std::size_t length = std::max(span, (particleCount + kMaxBlocks - 1) / kMaxBlocks);
     PairBlocks blocks;
     blocks.length = length;

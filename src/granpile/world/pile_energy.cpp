@@ -9,6 +9,7 @@
 #include <type_traits>
 
 #include "granpile/core/errors.hpp"
+#include "granpile/core/parallel.hpp"
 
 namespace granpile {
 
@@ -58,36 +59,54 @@ void PileEnergy::place(const Eigen::VectorXd& u, ParticleStore& p) const {
 
 template <class Fn, class OnGap>
 void PileEnergy::forEachPair(const Eigen::VectorXd& u, std::span<const IndexPair> pairs,
-                             const HeldPairs& held, Fn&& fn, OnGap&& onGap) const {
+                             const HeldPairs& held, const PairBlocks& blocks, Fn&& fn,
+                             OnGap&& onGap) const {
   std::visit(
       [&](const auto& l) {
         if constexpr (!std::is_same_v<std::decay_t<decltype(l)>, AreaLaw>) {
-          for (std::size_t k = 0; k < pairs.size(); ++k) {
-            const IndexPair pair = pairs[k];
-            // delta = R - |d| = -(|X_ij|^2 - R^2 + 2 X_ij.u_ij + u_ij^2)/(R + |d|): the first
-            // term is a constant of the pair (its round-off is the same at every call), the rest
-            // are small numbers with all their digits.
-            const Vec2 lattice = reference_[pair.j] - reference_[pair.i];
-            const Vec2 du = displacement(u, pair.j) - displacement(u, pair.i);
-            const Vec2 d = lattice + du;
-            const double dist = length(d);
-            const double reach = radius_[pair.i] + radius_[pair.j];
-            const double delta = -((dot(lattice, lattice) - reach * reach) +
-                                   (2.0 * dot(lattice, du) + dot(du, du))) /
-                                 (reach + dist);
-            if (delta > 0.0) {
-              const NormalForce f = l.evaluate(delta, 0.0);
-              fn(k, (1.0 / dist) * d, dist, f.magnitude, l.elasticStiffness(delta), f.energy);
-            } else if (!held.held.empty() && held.held[k] != 0) {
-              const double kh = held.stiffness;
-              fn(k, (1.0 / dist) * d, dist, kh * delta, kh, 0.5 * kh * delta * delta);
-            } else {
-              onGap(k, delta);
+          const auto visitBlock = [&](std::size_t block) {
+            for (std::size_t k = blocks.start[block]; k < blocks.start[block + 1]; ++k) {
+              const IndexPair pair = pairs[k];
+              // delta = R - |d| = -(|X_ij|^2 - R^2 + 2 X_ij.u_ij + u_ij^2)/(R + |d|): the first
+              // term is a constant of the pair (its round-off is the same at every call), the
+              // rest are small numbers with all their digits.
+              const Vec2 lattice = reference_[pair.j] - reference_[pair.i];
+              const Vec2 du = displacement(u, pair.j) - displacement(u, pair.i);
+              const Vec2 d = lattice + du;
+              const double dist = length(d);
+              const double reach = radius_[pair.i] + radius_[pair.j];
+              const double delta = -((dot(lattice, lattice) - reach * reach) +
+                                     (2.0 * dot(lattice, du) + dot(du, du))) /
+                                   (reach + dist);
+              if (delta > 0.0) {
+                const NormalForce f = l.evaluate(delta, 0.0);
+                fn(block, k, (1.0 / dist) * d, dist, f.magnitude, l.elasticStiffness(delta),
+                   f.energy);
+              } else if (!held.held.empty() && held.held[k] != 0) {
+                const double kh = held.stiffness;
+                fn(block, k, (1.0 / dist) * d, dist, kh * delta, kh, 0.5 * kh * delta * delta);
+              } else {
+                onGap(k, delta);
+              }
             }
+          };
+          // The even blocks at once, then the odd ones: their pairs share no grain.
+          for (std::size_t parity = 0; parity < 2; ++parity) {
+            parallelFor(
+                static_cast<std::ptrdiff_t>((blocks.count() + 1 - parity) / 2),
+                [&](std::ptrdiff_t b) { visitBlock(2 * static_cast<std::size_t>(b) + parity); },
+                static_cast<std::ptrdiff_t>(pairs.size()));
           }
         }
       },
       law_);
+}
+
+PairBlocks PileEnergy::blocksOf(std::span<const IndexPair> pairs) const {
+  if (static_cast<std::ptrdiff_t>(pairs.size()) <= kMinParallelLoop) {
+    return PairBlocks{{0, static_cast<std::uint32_t>(pairs.size())}, reference_.size()};
+  }
+  return PairBlocks::of(pairs, reference_.size());
 }
 
 double PileEnergy::energy(const Eigen::VectorXd& u, std::span<const IndexPair> pairs,
@@ -97,9 +116,13 @@ double PileEnergy::energy(const Eigen::VectorXd& u, std::span<const IndexPair> p
     total += mass_[static_cast<Eigen::Index>(2 * k)] * gravity_ *
              u[static_cast<Eigen::Index>(2 * k + 1)];
   }
-  forEachContact(u, pairs, held, [&](std::size_t, Vec2, double, double, double, double energy) {
-    total += energy;
-  });
+  const PairBlocks blocks = blocksOf(pairs);
+  std::vector<double> perBlock(blocks.count(), 0.0);  // summed in block order after
+  forEachContact(u, pairs, held, blocks,
+                 [&](std::size_t block, std::size_t, Vec2, double, double, double, double energy) {
+                   perBlock[block] += energy;
+                 });
+  for (const double e : perBlock) total += e;
   return total;
 }
 
@@ -113,10 +136,11 @@ Eigen::VectorXd PileEnergy::gradient(const Eigen::VectorXd& u, std::span<const I
     g[unknown_[i]] += v.x;
     g[unknown_[i] + 1] += v.z;
   };
-  forEachContact(u, pairs, held, [&](std::size_t k, Vec2 n, double, double f, double, double) {
-    add(pairs[k].i, f * n);
-    add(pairs[k].j, -f * n);
-  });
+  forEachContact(u, pairs, held, blocksOf(pairs),
+                 [&](std::size_t, std::size_t k, Vec2 n, double, double f, double, double) {
+                   add(pairs[k].i, f * n);
+                   add(pairs[k].j, -f * n);
+                 });
   return g;
 }
 
@@ -190,30 +214,32 @@ void PileEnergy::hessian(const Eigen::VectorXd& u, std::span<const IndexPair> pa
     value[s[1]] += zx;
     value[s[2]] += zz;
   };
-  forEachContact(u, pairs, held,
-                 [&](std::size_t k, Vec2 n, double dist, double f, double stiffness, double) {
-                   // The block b = k n n^T - (f/r)(I - n n^T): on both diagonals, -b between the
-                   // grains.
-                   const double geometric = f / dist;
-                   const double xx = stiffness * n.x * n.x - geometric * (1.0 - n.x * n.x);
-                   const double xz = (stiffness + geometric) * n.x * n.z;
-                   const double zz = stiffness * n.z * n.z - geometric * (1.0 - n.z * n.z);
-                   addSelf(unknown_[pairs[k].i], xx, xz, zz);
-                   addSelf(unknown_[pairs[k].j], xx, xz, zz);
-                   const std::array<int, 4>& s = h.pairSlot[k];
-                   if (s[0] < 0) return;
-                   value[s[0]] -= xx;
-                   value[s[1]] -= xz;
-                   value[s[2]] -= xz;
-                   value[s[3]] -= zz;
-                 });
+  forEachContact(
+      u, pairs, held, blocksOf(pairs),
+      [&](std::size_t, std::size_t k, Vec2 n, double dist, double f, double stiffness, double) {
+        // The block b = k n n^T - (f/r)(I - n n^T): on both diagonals, -b between the
+        // grains.
+        const double geometric = f / dist;
+        const double xx = stiffness * n.x * n.x - geometric * (1.0 - n.x * n.x);
+        const double xz = (stiffness + geometric) * n.x * n.z;
+        const double zz = stiffness * n.z * n.z - geometric * (1.0 - n.z * n.z);
+        addSelf(unknown_[pairs[k].i], xx, xz, zz);
+        addSelf(unknown_[pairs[k].j], xx, xz, zz);
+        const std::array<int, 4>& s = h.pairSlot[k];
+        if (s[0] < 0) return;
+        value[s[0]] -= xx;
+        value[s[1]] -= xz;
+        value[s[2]] -= xz;
+        value[s[3]] -= zz;
+      });
 }
 
 std::vector<char> PileEnergy::pairsCloserThan(const Eigen::VectorXd& u,
                                               std::span<const IndexPair> pairs, double gap) const {
   std::vector<char> closer(pairs.size(), 0);
   forEachPair(
-      u, pairs, {}, [&](std::size_t k, Vec2, double, double, double, double) { closer[k] = 1; },
+      u, pairs, {}, blocksOf(pairs),
+      [&](std::size_t, std::size_t k, Vec2, double, double, double, double) { closer[k] = 1; },
       [&](std::size_t k, double delta) { closer[k] = delta > -gap ? 1 : 0; });
   return closer;
 }

@@ -29,6 +29,7 @@
 
 #include "granpile/contact/contact_law.hpp"
 #include "granpile/core/index_pair.hpp"
+#include "granpile/core/pair_blocks.hpp"
 #include "granpile/core/particle_store.hpp"
 
 namespace granpile {
@@ -100,16 +101,21 @@ class PileEnergy {
                                     double gap) const;
 
  private:
-  // fn(pair index, n, distance, elastic force, tangent stiffness, energy) for every overlap and
-  // every held pair; onGap(pair index, delta) for the others.
+  // fn(block, pair index, n, distance, elastic force, tangent stiffness, energy) for every
+  // overlap and every held pair; onGap(pair index, delta) for the others. The blocks' pairs
+  // touch grains of their own block and the next alone (core/pair_blocks.hpp): the even blocks
+  // run at once, then the odd ones, so fn may add to both grains' entries. The blocks depend on
+  // the list alone, so the sums do not depend on the thread count.
   template <class Fn, class OnGap>
   void forEachPair(const Eigen::VectorXd& u, std::span<const IndexPair> pairs,
-                   const HeldPairs& held, Fn&& fn, OnGap&& onGap) const;
+                   const HeldPairs& held, const PairBlocks& blocks, Fn&& fn, OnGap&& onGap) const;
   template <class Fn>
   void forEachContact(const Eigen::VectorXd& u, std::span<const IndexPair> pairs,
-                      const HeldPairs& held, Fn&& fn) const {
-    forEachPair(u, pairs, held, fn, [](std::size_t, double) {});
+                      const HeldPairs& held, const PairBlocks& blocks, Fn&& fn) const {
+    forEachPair(u, pairs, held, blocks, fn, [](std::size_t, double) {});
   }
+  // A Verlet list's blocks, or one block below kMinParallelLoop pairs or for another list.
+  PairBlocks blocksOf(std::span<const IndexPair> pairs) const;
   Vec2 displacement(const Eigen::VectorXd& u, std::size_t i) const;
 
   ContactLaw law_;
