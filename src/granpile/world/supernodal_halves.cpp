@@ -58,9 +58,16 @@ struct SupernodalHalves::Half {
     c.method[0].ordering = CHOLMOD_NATURAL;  // the order given is already AMD's
     c.postorder = 0;                         // which would mix interior and separator
     c.supernodal = CHOLMOD_SUPERNODAL;
-    // CHOLMOD's own supernode amalgamation (4, 16, 48 columns; at most 80, 10, 5 % added zeros):
-    // larger supernodes had paid with OpenBLAS's SSE3 kernels, but with its AVX-512 ones they
-    // gain nothing from L = 1000 on and hold 1.4 GiB more at L = 3000 (docs/performance.md).
+    // Supernodes amalgamated up to 8, 32 and 128 columns with at most 80, 20 and 5 % added
+    // zeros, twice CHOLMOD's own (4, 16, 48; 80, 10, 5 %): on a Zen 2 host an L = 1000 run
+    // takes 0.88 of the time and L = 3000 0.92, for 7 % more memory, and L = 400 is the same
+    // (on an AVX-512 one they were as fast as larger ones, which hold more: docs/performance.md).
+    c.nrelax[0] = 8;
+    c.nrelax[1] = 32;
+    c.nrelax[2] = 128;
+    c.zrelax[0] = 0.8;
+    c.zrelax[1] = 0.2;
+    c.zrelax[2] = 0.05;
     c.quick_return_if_not_posdef = 1;
     c.print = 0;  // a matrix that is not positive definite is an answer here, not an error
   }
