@@ -357,6 +357,34 @@ TEST(NewtonEscape, EndsAtOnceWhereNoStepAlongTheNegativeCurvatureLowersTheEnergy
 // two fixed ones. With no contact closed its Hessian is zero (not positive definite), so the
 // first step holds the expected contacts closed and lands next to the static state, where
 // 2 k delta cos(theta) = m g with cos(theta) = z / (2 r - delta) and z^2 + r^2 = (2 r - delta)^2.
+// A Newton run stopped after two iterations leaves a checkpoint state at its iterate, and resumed
+// from it ends at the uninterrupted run's static state, in fewer iterations than that run took
+// from its smaller piles (before, the state held the pile it started from, and a resumed run
+// began again from the untouched lattice).
+TEST(NewtonCheckpoint, ResumesFromTheIterateItStoppedAt) {
+  const std::string path = std::string(GRANPILE_SOURCE_DIR) + "/scenarios/paper/hertz.toml";
+  const RunPlan plan = planRun(
+      parseScenarioFile(path, {"pile.L=100", "relax.residual=1e-10", "relax.method=\"newton\""}));
+  const RunOutcome whole = runPlan(plan);
+  ASSERT_EQ(whole.relax.ending, RelaxEnding::Static);
+  const RunOutcome stopped =
+      runPlan(plan, [](const StateCheck& c, const Simulation&) { return c.step < 2; });
+  ASSERT_EQ(stopped.relax.ending, RelaxEnding::Stopped);
+  EXPECT_EQ(stopped.finalState.gear[0], stopped.particles.position);
+  EXPECT_NE(stopped.finalState.gear[0], plan.world.particles.position);
+  const RunOutcome resumed = runPlan(plan, {}, &stopped.finalState);
+  ASSERT_EQ(resumed.relax.ending, RelaxEnding::Static);
+  EXPECT_TRUE(resumed.relax.minimumVerified);
+  EXPECT_LT(resumed.relax.last.step - 2, whole.relax.last.step);
+  EXPECT_EQ(contactSet(resumed), contactSet(whole));
+  double largest = 0.0;
+  for (std::size_t i = 0; i < whole.particles.size(); ++i) {
+    largest =
+        std::max(largest, length(resumed.particles.position[i] - whole.particles.position[i]));
+  }
+  EXPECT_LT(largest, 1e-9 * plan.pile.diameter);
+}
+
 TEST(NewtonHeld, ClosesTheGapsWhereAnEstimateExpectsContacts) {
   const double r = 0.75e-3, m = 6.6e-6, k = 4.0, g = 9.81;
   World world;

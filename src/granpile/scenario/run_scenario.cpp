@@ -24,6 +24,8 @@ RunOutcome runPlan(RunPlan plan, const RunHook& hook, const SimulationState* res
   const auto start = std::chrono::steady_clock::now();
   out.plan = withoutParticles(plan);  // the outcome holds the particles' final state
   if (resume == nullptr) out.coarsePiles = startFromSmallerPile(plan, onCoarseCheck);
+  // A resumed Newton run starts from the checkpoint's iterate, an estimate of its own.
+  if (resume != nullptr) plan.settings.newtonFromLattice = false;
   Simulation sim(std::move(plan.world), plan.settings);
   if (resume != nullptr) sim.restore(*resume);
   out.relax = sim.relax([&](const StateCheck& c) { return !hook || hook(c, sim); });
