@@ -310,11 +310,7 @@ RelaxResult Simulation::relaxByNewton(const CheckCallback& onCheck) {
   // The state check recomputes the forces from the absolute positions X + u, whose grid of
   // about 1e-17 m limits that residual to a few 1e-9 of a weight; the iteration's own residual
   // (displacement form, pile_energy.hpp) is the one that converged, and the check reports it.
-  // A checkpoint (Simulation::state) holds the integrator's positions: they follow the iterate,
-  // so that a resumed run continues from it instead of from the pile it started from.
-  const auto keepIterate = [&] { gear_.setPositionAndVelocity(p.position, p.velocity); };
   const auto finish = [&](RelaxEnding ending) {
-    keepIterate();
     result.ending = ending;
     result.last = check();
     result.residualFromPositions = result.last.maxResidual;
@@ -337,7 +333,6 @@ RelaxResult Simulation::relaxByNewton(const CheckCallback& onCheck) {
     // The hook (progress, checkpoints, a stop request) gets the iteration's own residual, not a
     // full check(): its forces and contact measures took 3 % of an L = 100 run.
     if (onCheck) {
-      keepIterate();
       StateCheck progress;
       progress.step = step_;
       progress.time = time();
