@@ -25,9 +25,13 @@
 namespace granpile {
 namespace {
 
-RunOutcome relaxPaperPile(const std::string& law, const std::vector<std::string>& overrides) {
+RunPlan planPaperPile(const std::string& law, const std::vector<std::string>& overrides) {
   const std::string path = std::string(GRANPILE_SOURCE_DIR) + "/scenarios/paper/" + law + ".toml";
-  return runPlan(planRun(parseScenarioFile(path, overrides)));
+  return planRun(parseScenarioFile(path, overrides));
+}
+
+RunOutcome relaxPaperPile(const std::string& law, const std::vector<std::string>& overrides) {
+  return runPlan(planPaperPile(law, overrides));
 }
 
 class NewtonLaw : public testing::TestWithParam<std::string> {};
@@ -79,8 +83,7 @@ TEST_P(NewtonLaw, GradientAndHessianMatchFiniteDifferencesOfTheEnergy) {
 // diagonal block and each candidate pair's block between two mobile grains, lower triangle, every
 // entry once, and every slot at its entry. A moved pattern keeps them all.
 TEST(HessianPattern, HoldsEachGrainsAndEachCandidatePairsBlockOnceAtItsSlots) {
-  const std::string path = std::string(GRANPILE_SOURCE_DIR) + "/scenarios/paper/linear.toml";
-  const RunPlan plan = planRun(parseScenarioFile(path, {"pile.L=12"}));
+  const RunPlan plan = planPaperPile("linear", {"pile.L=12"});
   const ParticleStore& p = plan.world.particles;
   VerletList list(plan.settings.skin);
   list.build(p);
@@ -137,18 +140,14 @@ TEST(HessianPattern, HoldsEachGrainsAndEachCandidatePairsBlockOnceAtItsSlots) {
 // pairs) they agree with the same pairs taken in order as one block (the list reversed, which is
 // not sorted by i) to round-off, and give the same bits on one thread and on two.
 TEST(PileEnergy, SumsOverBlocksAsInOrderAndAlikeOnOneAndTwoThreads) {
-  const std::string path = std::string(GRANPILE_SOURCE_DIR) + "/scenarios/paper/hertz.toml";
-  const RunPlan plan = planRun(parseScenarioFile(path, {"pile.L=150"}));
+  const RunPlan plan = planPaperPile("hertz", {"pile.L=150"});
   const ParticleStore& p = plan.world.particles;
   VerletList list(plan.settings.skin);
   list.build(p);
   ASSERT_GT(static_cast<std::ptrdiff_t>(list.pairs().size()), kMinParallelLoop);
-  ASSERT_GT(PairBlocks::of(list.pairs(), p.size()).count(), 2U);
-  ASSERT_EQ(
-      PairBlocks::of(std::vector<IndexPair>(list.pairs().rbegin(), list.pairs().rend()), p.size())
-          .count(),
-      1U);
   const std::vector<IndexPair> reversed(list.pairs().rbegin(), list.pairs().rend());
+  ASSERT_GT(PairBlocks::of(list.pairs(), p.size()).count(), 2U);
+  ASSERT_EQ(PairBlocks::of(reversed, p.size()).count(), 1U);
   const PileEnergy energy(p, plan.world.law, plan.world.gravity);
   // Every grain pressed towards the axis and down by up to 1e-3 d0: thousands of contacts load.
   Eigen::VectorXd u(energy.dofs());
@@ -353,18 +352,13 @@ TEST(NewtonEscape, EndsAtOnceWhereNoStepAlongTheNegativeCurvatureLowersTheEnergy
   EXPECT_EQ(sim.contacts().size(), 1u);
 }
 
-// An estimate that left a gap where it expects a contact: a disk held just above the groove of
-// two fixed ones. With no contact closed its Hessian is zero (not positive definite), so the
-// first step holds the expected contacts closed and lands next to the static state, where
-// 2 k delta cos(theta) = m g with cos(theta) = z / (2 r - delta) and z^2 + r^2 = (2 r - delta)^2.
 // A Newton run stopped after two iterations leaves a checkpoint state at its iterate, and resumed
 // from it ends at the uninterrupted run's static state, in fewer iterations than that run took
 // from its smaller piles (before, the state held the pile it started from, and a resumed run
 // began again from the untouched lattice).
 TEST(NewtonCheckpoint, ResumesFromTheIterateItStoppedAt) {
-  const std::string path = std::string(GRANPILE_SOURCE_DIR) + "/scenarios/paper/hertz.toml";
-  const RunPlan plan = planRun(
-      parseScenarioFile(path, {"pile.L=100", "relax.residual=1e-10", "relax.method=\"newton\""}));
+  const RunPlan plan =
+      planPaperPile("hertz", {"pile.L=100", "relax.residual=1e-10", "relax.method=\"newton\""});
   const RunOutcome whole = runPlan(plan);
   ASSERT_EQ(whole.relax.ending, RelaxEnding::Static);
   const RunOutcome stopped =
@@ -385,6 +379,10 @@ TEST(NewtonCheckpoint, ResumesFromTheIterateItStoppedAt) {
   EXPECT_LT(largest, 1e-9 * plan.pile.diameter);
 }
 
+// An estimate that left a gap where it expects a contact: a disk held just above the groove of
+// two fixed ones. With no contact closed its Hessian is zero (not positive definite), so the
+// first step holds the expected contacts closed and lands next to the static state, where
+// 2 k delta cos(theta) = m g with cos(theta) = z / (2 r - delta) and z^2 + r^2 = (2 r - delta)^2.
 TEST(NewtonHeld, ClosesTheGapsWhereAnEstimateExpectsContacts) {
   const double r = 0.75e-3, m = 6.6e-6, k = 4.0, g = 9.81;
   World world;
@@ -433,8 +431,7 @@ TEST(NewtonHeld, ClosesTheGapsWhereAnEstimateExpectsContacts) {
 // axis: in the symmetric paper pile, the mirror image of every left grain is a right one, so
 // the halves are mirror images and take the same work (the axis' own grains go right).
 TEST(PileEnergySides, SplitThePaperPileIntoMirrorHalves) {
-  const RunPlan plan = planRun(parseScenarioFile(
-      std::string(GRANPILE_SOURCE_DIR) + "/scenarios/paper/linear.toml", {"pile.L=40"}));
+  const RunPlan plan = planPaperPile("linear", {"pile.L=40"});
   const ParticleStore& p = plan.world.particles;
   const PileEnergy energy(p, plan.world.law, plan.world.gravity);
   const std::vector<std::int8_t> sides = energy.sides();

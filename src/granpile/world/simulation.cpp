@@ -355,8 +355,9 @@ SimulationState Simulation::state() const {
     // Newton moves the particles without the integrator: its state is the iterate, at rest, so
     // that a resumed run continues from it rather than from the pile it started from.
     s.gear[0] = world_.particles.position;
-    for (std::size_t k = 1; k < s.gear.size(); ++k)
+    for (std::size_t k = 1; k < s.gear.size(); ++k) {
       std::fill(s.gear[k].begin(), s.gear[k].end(), Vec2{});
+    }
   }
   if (rotates_) s.spin = spin_.scaledDerivatives();
   s.pairs.assign(neighbors_.pairs().begin(), neighbors_.pairs().end());
