@@ -162,101 +162,15 @@ std::vector<std::int8_t> MirrorBasis::sides() const {
   return side;
 }
 
-void MirrorBasis::project(const Eigen::SparseMatrix<double>& lower, long patternId,
-                          Eigen::SparseMatrix<double>& reduced) {
-  if (patternId != pattern_) {
-    buildPattern(lower, reduced);
-    pattern_ = patternId;
-  }
-  double* values = reduced.valuePtr();
-  std::fill(values, values + reduced.nonZeros(), 0.0);
-  const double* from = lower.valuePtr();
-  for (std::size_t e = 0; e < slot_.size(); ++e) {
-    if (slot_[e] >= 0) values[slot_[e]] += static_cast<double>(weight_[e]) * from[e];
-  }
-}
-
 std::pair<std::pair<int, int>, std::int8_t> MirrorBasis::target(Eigen::Index r,
                                                                 Eigen::Index c) const {
-  // Each entry (r, c) of H's lower triangle, with its transpose, lands on (A, B) and (B, A),
-  // A and B the coordinates of r and c: in P^T H P's lower triangle once at (max, min), twice on
-  // the diagonal where A = B but r != c.
+  // In the lower triangle once at (max, min), twice on the diagonal where A = B but r != c.
   const int a = coordinate_[static_cast<std::size_t>(r)];
   const int b = coordinate_[static_cast<std::size_t>(c)];
   if (a < 0 || b < 0) return {{-1, -1}, 0};
   const int factor = sign_[static_cast<std::size_t>(r)] * sign_[static_cast<std::size_t>(c)] *
                      (a == b && r != c ? 2 : 1);
   return {{std::min(a, b), std::max(a, b)}, static_cast<std::int8_t>(factor)};
-}
-
-void MirrorBasis::projectInto(const Eigen::SparseMatrix<double>& lower,
-                              Eigen::SparseMatrix<double>& reduced) const {
-  double* values = reduced.valuePtr();
-  std::fill(values, values + reduced.nonZeros(), 0.0);
-  const int* inner = reduced.innerIndexPtr();
-  for (Eigen::Index c = 0; c < lower.outerSize(); ++c) {
-    for (Eigen::SparseMatrix<double>::InnerIterator it(lower, c); it; ++it) {
-      const auto [place, factor] = target(it.row(), c);
-      if (place.first < 0) continue;
-      const int* first = inner + reduced.outerIndexPtr()[place.first];
-      const int* last = inner + reduced.outerIndexPtr()[place.first + 1];
-      const int* at = std::lower_bound(first, last, place.second);
-      if (at == last || *at != place.second) {
-        throw std::logic_error("the mirror block's pattern lacks an entry of the other parity's");
-      }
-      values[at - inner] += static_cast<double>(factor) * it.value();
-    }
-  }
-}
-
-void MirrorBasis::buildPattern(const Eigen::SparseMatrix<double>& lower,
-                               Eigen::SparseMatrix<double>& reduced) {
-  const Eigen::Index nnz = lower.nonZeros();
-  slot_.assign(static_cast<std::size_t>(nnz), -1);
-  weight_.assign(static_cast<std::size_t>(nnz), 0);
-  std::vector<int> count(static_cast<std::size_t>(size_) + 1, 0);
-  for (Eigen::Index c = 0; c < lower.outerSize(); ++c) {
-    for (Eigen::SparseMatrix<double>::InnerIterator it(lower, c); it; ++it) {
-      const auto e = static_cast<std::size_t>(&it.value() - lower.valuePtr());
-      const auto [place, factor] = target(it.row(), c);
-      if (place.first < 0) continue;
-      weight_[e] = factor;
-      ++count[static_cast<std::size_t>(place.first) + 1];
-    }
-  }
-  // The entries by column (a counting sort), then each column's rows sorted and merged.
-  std::vector<int> start(count.begin(), count.end());
-  for (std::size_t k = 1; k < start.size(); ++k) start[k] += start[k - 1];
-  std::vector<std::pair<int, int>> byColumn(static_cast<std::size_t>(start.back()));  // (row, e)
-  std::vector<int> next(start.begin(), start.end() - 1);
-  for (Eigen::Index c = 0; c < lower.outerSize(); ++c) {
-    for (Eigen::SparseMatrix<double>::InnerIterator it(lower, c); it; ++it) {
-      const std::pair<int, int> place = target(it.row(), c).first;
-      if (place.first < 0) continue;
-      byColumn[static_cast<std::size_t>(next[static_cast<std::size_t>(place.first)]++)] = {
-          place.second, static_cast<int>(&it.value() - lower.valuePtr())};
-    }
-  }
-  std::vector<int> outer(static_cast<std::size_t>(size_) + 1, 0);
-  std::vector<int> inner;
-  inner.reserve(byColumn.size() / 2);
-  for (Eigen::Index b = 0; b < size_; ++b) {
-    const auto first = byColumn.begin() + start[static_cast<std::size_t>(b)];
-    const auto last = byColumn.begin() + start[static_cast<std::size_t>(b) + 1];
-    std::sort(first, last);
-    for (auto it = first; it != last; ++it) {
-      if (inner.size() == static_cast<std::size_t>(outer[static_cast<std::size_t>(b)]) ||
-          inner.back() != it->first) {
-        inner.push_back(it->first);
-      }
-      slot_[static_cast<std::size_t>(it->second)] = static_cast<int>(inner.size()) - 1;
-    }
-    outer[static_cast<std::size_t>(b) + 1] = static_cast<int>(inner.size());
-  }
-  reduced = Eigen::SparseMatrix<double>(size_, size_);
-  reduced.resizeNonZeros(static_cast<Eigen::Index>(inner.size()));
-  std::copy(outer.begin(), outer.end(), reduced.outerIndexPtr());
-  std::copy(inner.begin(), inner.end(), reduced.innerIndexPtr());
 }
 
 }  // namespace granpile

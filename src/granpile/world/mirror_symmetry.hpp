@@ -71,29 +71,17 @@ class MirrorBasis {
   /// the others: two halves of the half pile for the supernodal factorisation's split.
   std::vector<std::int8_t> sides() const;
 
-  /// Writes the lower triangle of P^T H P into `reduced`, for the lower triangle `lower` of H.
-  /// The reduced pattern is built again only when `patternId` changes.
-  void project(const Eigen::SparseMatrix<double>& lower, long patternId,
-               Eigen::SparseMatrix<double>& reduced);
-  /// The same into `reduced` as it is, whose pattern must hold P^T H P's (the other parity's
-  /// block has the same pattern); throws std::logic_error where an entry has no place in it.
-  void projectInto(const Eigen::SparseMatrix<double>& lower,
-                   Eigen::SparseMatrix<double>& reduced) const;
-
- private:
-  void buildPattern(const Eigen::SparseMatrix<double>& lower, Eigen::SparseMatrix<double>& reduced);
-  // Where H's entry (r, c) lands in P^T H P's lower triangle, (column, row), and its factor
-  // there; column -1 where it lands nowhere.
+  /// Where H's lower-triangle entry (r, c) lands in P^T H P's lower triangle, (column, row),
+  /// and its factor there (the signs, times 2 off H's diagonal where both ends are one
+  /// coordinate); column -1 where it lands nowhere. Each entry with its transpose lands on
+  /// (A, B) and (B, A), A and B the coordinates of r and c.
   std::pair<std::pair<int, int>, std::int8_t> target(Eigen::Index r, Eigen::Index c) const;
 
+ private:
   Eigen::Index size_ = 0;
   std::vector<int> coordinate_;    // per unknown: its coordinate in y, or -1
   std::vector<std::int8_t> sign_;  // per unknown: its entry in P
   std::vector<double> distance_;   // per coordinate: |x| of its grains
-  long pattern_ = -1;
-  std::vector<int> slot_;            // per entry of H's lower triangle: its place in `reduced`
-  std::vector<std::int8_t> weight_;  // and its factor there: the signs, times 2 off H's diagonal
-                                     // where both ends are the same coordinate
 };
 
 }  // namespace granpile

@@ -229,32 +229,32 @@ RelaxResult Simulation::relaxByNewton(const CheckCallback& onCheck) {
   const auto factorisations = [&] { return retiredFactorisations + solver->factorisations(); };
   const Eigen::VectorXd reducedMass =
       symmetric ? symmetric->reduceDiagonal(mass) : Eigen::VectorXd();
+  // H, or while `symmetric` is set its block P^T H P, written straight from the pairs.
   HessianPattern h;
-  SparseMatrix reducedH;  // P^T H P, lower triangle
-  long hPattern = -1;     // the neighbour-list build h was made for
+  long hPattern = -1;  // the neighbour-list build h was made for
   const auto assemble = [&](const Eigen::VectorXd& x, const HeldPairs& held) {
     if (hPattern != neighbors_.builds()) {
       h = HessianPattern{};  // the old pattern is freed before the new one is built
-      h = energy->hessianPattern(neighbors_.pairs());
+      h = symmetric ? energy->hessianPattern(neighbors_.pairs(), *symmetric)
+                    : energy->hessianPattern(neighbors_.pairs());
       hPattern = neighbors_.builds();
     }
     energy->hessian(x, neighbors_.pairs(), h, held);
-    if (symmetric) symmetric->project(h.lower, hPattern, reducedH);
   };
-  const auto system = [&]() -> SparseMatrix& { return symmetric ? reducedH : h.lower; };
   const auto systemMass = [&]() -> const Eigen::VectorXd& {
     return symmetric ? reducedMass : mass;
   };
   // At a symmetric state H is positive definite exactly when its symmetric and antisymmetric
   // blocks are. Where one is not, the state is a saddle (or a minimum among the symmetric states
   // alone), and the iteration goes on with the whole H.
-  const auto atMinimum = [&] {
-    if (symmetric && solver->factorise(reducedH, hPattern)) {
+  const auto atMinimum = [&](const Eigen::VectorXd& x) {
+    if (symmetric && solver->factorise(h.lower, hPattern)) {
       // The antisymmetric block has the symmetric one's pattern (each grain off the axis has
       // both coordinates in either, each on it one), so it takes its place and its analysis:
       // a second pattern and its work arrays raised the L = 3000 peak from 3.59 to 4.34 GiB.
-      MirrorBasis(*mirror, Parity::Antisymmetric).projectInto(h.lower, reducedH);
-      if (solver->factorise(reducedH, hPattern)) return true;
+      energy->placeBlocks(neighbors_.pairs(), MirrorBasis(*mirror, Parity::Antisymmetric), h);
+      energy->hessian(x, neighbors_.pairs(), h);
+      if (solver->factorise(h.lower, hPattern)) return true;
     }
     if (symmetric) {
       symmetric.reset();
@@ -262,6 +262,8 @@ RelaxResult Simulation::relaxByNewton(const CheckCallback& onCheck) {
       retiredCgIterations += solver->cgIterations();
       solver = std::make_unique<DirectionSolver>(settings_.cholesky, exact.sides(),
                                                  orderingOf(symmetric));
+      hPattern = -1;  // the whole H from here on
+      assemble(x, {});
     }
     return solver->factorise(h.lower, hPattern);
   };
@@ -351,7 +353,7 @@ RelaxResult Simulation::relaxByNewton(const CheckCallback& onCheck) {
     bool factorisedExact = false;  // H's factorisation is current: CG on it converges at once
     assemble(x, {});
     if (holding && !settings_.newtonFromLattice) {
-      factorisedExact = solver->factorise(system(), hPattern);
+      factorisedExact = solver->factorise(h.lower, hPattern);
       noteFactorisation();
       holding = !factorisedExact;
     }
@@ -361,7 +363,7 @@ RelaxResult Simulation::relaxByNewton(const CheckCallback& onCheck) {
     if (holding) assemble(x, held);
     if (residual < settings_.residual) {
       if (!settings_.newtonVerifyMinimum) return finish(RelaxEnding::Static);
-      if (atMinimum()) {
+      if (atMinimum(x)) {
         result.minimumVerified = true;
         return finish(RelaxEnding::Static);
       }
@@ -421,7 +423,7 @@ RelaxResult Simulation::relaxByNewton(const CheckCallback& onCheck) {
     const Eigen::VectorXd stepGradient =
         holding ? energy->gradient(x, neighbors_.pairs(), held) : g;
     const Eigen::VectorXd systemStep = solver->direction(
-        system(), hPattern, symmetric ? symmetric->reduce(stepGradient) : stepGradient, tolerance,
+        h.lower, hPattern, symmetric ? symmetric->reduce(stepGradient) : stepGradient, tolerance,
         factorisedExact || (residual < kCgResidual && fewContactsChanged()), systemMass(),
         1e-6 * baseShift);
     const Eigen::VectorXd d = symmetric ? symmetric->expand(systemStep) : systemStep;

@@ -200,6 +200,103 @@ HessianPattern PileEnergy::hessianPattern(std::span<const IndexPair> pairs) cons
   return h;
 }
 
+namespace {
+
+// The whole H's lower-triangle entries (row, column) of a grain's own block from its first
+// unknown, in HessianPattern::selfSlot's order, and of a pair block between the first unknowns
+// lo < hi, in pairSlot's.
+std::array<std::pair<long, long>, 3> selfEntries(long first) {
+  return {{{first, first}, {first + 1, first}, {first + 1, first + 1}}};
+}
+std::array<std::pair<long, long>, 4> pairEntries(long lo, long hi) {
+  return {{{hi, lo}, {hi, lo + 1}, {hi + 1, lo}, {hi + 1, lo + 1}}};
+}
+
+}  // namespace
+
+HessianPattern PileEnergy::hessianPattern(std::span<const IndexPair> pairs,
+                                          const MirrorBasis& basis) const {
+  // Each column's rows by a counting sort of the entries' places, then sorted and merged.
+  const auto forEachEntry = [&](auto&& fn) {
+    for (std::size_t g = 0; g < mobile_.size(); ++g) {
+      for (const auto& [r, c] : selfEntries(static_cast<long>(2 * g))) fn(basis.target(r, c).first);
+    }
+    for (const IndexPair pair : pairs) {
+      const long ui = unknown_[pair.i], uj = unknown_[pair.j];
+      if (ui < 0 || uj < 0) continue;
+      for (const auto& [r, c] : pairEntries(std::min(ui, uj), std::max(ui, uj))) {
+        fn(basis.target(r, c).first);
+      }
+    }
+  };
+  const auto n = static_cast<std::size_t>(basis.size());
+  std::vector<int> start(n + 1, 0);
+  forEachEntry([&](std::pair<int, int> place) {
+    if (place.first >= 0) ++start[static_cast<std::size_t>(place.first) + 1];
+  });
+  std::partial_sum(start.begin(), start.end(), start.begin());
+  std::vector<int> rows(static_cast<std::size_t>(start.back()));
+  std::vector<int> next(start.begin(), start.end() - 1);
+  forEachEntry([&](std::pair<int, int> place) {
+    if (place.first >= 0) rows[static_cast<std::size_t>(next[place.first]++)] = place.second;
+  });
+  HessianPattern h;
+  h.lower.resize(basis.size(), basis.size());
+  int* outer = h.lower.outerIndexPtr();
+  int merged = 0;
+  for (std::size_t c = 0; c < n; ++c) {
+    const auto first = rows.begin() + start[c];
+    const auto last = rows.begin() + start[c + 1];
+    std::sort(first, last);
+    outer[c] = merged;
+    merged = static_cast<int>(std::unique_copy(first, last, rows.begin() + merged) - rows.begin());
+  }
+  outer[n] = merged;
+  h.lower.resizeNonZeros(merged);
+  std::copy(rows.begin(), rows.begin() + merged, h.lower.innerIndexPtr());
+  std::fill(h.lower.valuePtr(), h.lower.valuePtr() + merged, 0.0);
+  placeBlocks(pairs, basis, h);
+  return h;
+}
+
+void PileEnergy::placeBlocks(std::span<const IndexPair> pairs, const MirrorBasis& basis,
+                             HessianPattern& h) const {
+  const int* outer = h.lower.outerIndexPtr();
+  const int* inner = h.lower.innerIndexPtr();
+  const auto place = [&](std::pair<long, long> entry, int& slot, std::int8_t& factor) {
+    const auto [at, f] = basis.target(entry.first, entry.second);
+    slot = -1;
+    factor = 0;
+    if (at.first < 0) return;
+    const int* first = inner + outer[at.first];
+    const int* last = inner + outer[at.first + 1];
+    const int* found = std::lower_bound(first, last, at.second);
+    if (found == last || *found != at.second) {
+      throw std::logic_error("PileEnergy::placeBlocks: the pattern lacks an entry of the block");
+    }
+    slot = static_cast<int>(found - inner);
+    factor = f;
+  };
+  h.selfSlot.resize(mobile_.size());
+  h.selfFactor.resize(mobile_.size());
+  for (std::size_t g = 0; g < mobile_.size(); ++g) {
+    const auto entries = selfEntries(static_cast<long>(2 * g));
+    for (std::size_t m = 0; m < entries.size(); ++m) {
+      place(entries[m], h.selfSlot[g][m], h.selfFactor[g][m]);
+    }
+  }
+  h.pairSlot.assign(pairs.size(), {-1, -1, -1, -1});
+  h.pairFactor.assign(pairs.size(), {0, 0, 0, 0});
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    const long ui = unknown_[pairs[k].i], uj = unknown_[pairs[k].j];
+    if (ui < 0 || uj < 0) continue;
+    const auto entries = pairEntries(std::min(ui, uj), std::max(ui, uj));
+    for (std::size_t m = 0; m < entries.size(); ++m) {
+      place(entries[m], h.pairSlot[k][m], h.pairFactor[k][m]);
+    }
+  }
+}
+
 void PileEnergy::hessian(const Eigen::VectorXd& u, std::span<const IndexPair> pairs,
                          HessianPattern& h, const HeldPairs& held) const {
   if (h.pairSlot.size() != pairs.size()) {
@@ -207,15 +304,30 @@ void PileEnergy::hessian(const Eigen::VectorXd& u, std::span<const IndexPair> pa
   }
   double* value = h.lower.valuePtr();
   std::fill(value, value + h.lower.nonZeros(), 0.0);
+  const bool block = !h.pairFactor.empty();  // a mirror block: factors, and slots -1
+  const auto add = [&](int slot, std::int8_t factor, double v) {
+    if (!block) {
+      value[slot] += v;
+    } else if (slot >= 0) {
+      value[slot] += static_cast<double>(factor) * v;
+    }
+  };
   const auto addSelf = [&](long unknown, double xx, double zx, double zz) {
     if (unknown < 0) return;
-    const std::array<int, 3>& s = h.selfSlot[static_cast<std::size_t>(unknown / 2)];
-    value[s[0]] += xx;
-    value[s[1]] += zx;
-    value[s[2]] += zz;
+    const auto g = static_cast<std::size_t>(unknown / 2);
+    const std::array<int, 3>& s = h.selfSlot[g];
+    const std::array<std::int8_t, 3> f = block ? h.selfFactor[g] : std::array<std::int8_t, 3>{};
+    add(s[0], f[0], xx);
+    add(s[1], f[1], zx);
+    add(s[2], f[2], zz);
   };
+  // A pair and its image add to the same entries of a block, from blocks of pairs that may run
+  // at once: a block is summed as one block of pairs, on one thread.
+  const PairBlocks blocks =
+      block ? PairBlocks{{0, static_cast<std::uint32_t>(pairs.size())}, reference_.size()}
+            : blocksOf(pairs);
   forEachContact(
-      u, pairs, held, blocksOf(pairs),
+      u, pairs, held, blocks,
       [&](std::size_t, std::size_t k, Vec2 n, double dist, double f, double stiffness, double) {
         // The block b = k n n^T - (f/r)(I - n n^T): on both diagonals, -b between the
         // grains.
@@ -226,11 +338,12 @@ void PileEnergy::hessian(const Eigen::VectorXd& u, std::span<const IndexPair> pa
         addSelf(unknown_[pairs[k].i], xx, xz, zz);
         addSelf(unknown_[pairs[k].j], xx, xz, zz);
         const std::array<int, 4>& s = h.pairSlot[k];
-        if (s[0] < 0) return;
-        value[s[0]] -= xx;
-        value[s[1]] -= xz;
-        value[s[2]] -= xz;
-        value[s[3]] -= zz;
+        if (!block && s[0] < 0) return;
+        const std::array<std::int8_t, 4> w = block ? h.pairFactor[k] : std::array<std::int8_t, 4>{};
+        add(s[0], w[0], -xx);
+        add(s[1], w[1], -xz);
+        add(s[2], w[2], -xz);
+        add(s[3], w[3], -zz);
       });
 }
 

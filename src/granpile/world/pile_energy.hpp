@@ -31,12 +31,16 @@
 #include "granpile/core/index_pair.hpp"
 #include "granpile/core/pair_blocks.hpp"
 #include "granpile/core/particle_store.hpp"
+#include "granpile/world/mirror_symmetry.hpp"
 
 namespace granpile {
 
 /// The lower triangle of a Hessian whose pattern holds the whole diagonal and every candidate
 /// pair, touching or not, so that it changes only with the neighbour list; each 2x2 block's
 /// place in the value array is found once, and refilling the values is one pass over the pairs.
+/// The same for the block P^T H P of a mirror basis (mirror_symmetry.hpp), written straight from
+/// the pairs: each block entry then has a factor, and the whole H is never stored (at L = 3000 it
+/// and its projection's maps held about 470 MB).
 struct HessianPattern {
   HessianPattern() = default;
   ~HessianPattern() = default;
@@ -48,6 +52,8 @@ struct HessianPattern {
     lower.swap(other.lower);
     pairSlot = std::move(other.pairSlot);
     selfSlot = std::move(other.selfSlot);
+    pairFactor = std::move(other.pairFactor);
+    selfFactor = std::move(other.selfFactor);
     return *this;
   }
 
@@ -55,6 +61,10 @@ struct HessianPattern {
   std::vector<std::array<int, 4>>
       pairSlot;  ///< pair k: its block's 4 values, or -1 (a fixed grain)
   std::vector<std::array<int, 3>> selfSlot;  ///< mobile grain k: (0,0), (1,0), (1,1)
+  /// For P^T H P: each slot's factor (the basis's signs, 2 where both ends of an entry off H's
+  /// diagonal are one coordinate), a slot -1 where its entry lands nowhere. Empty for H itself.
+  std::vector<std::array<std::int8_t, 4>> pairFactor;
+  std::vector<std::array<std::int8_t, 3>> selfFactor;
 };
 
 /// Pairs that a Newton step holds closed although they are open: each held pair whose overlap
@@ -92,8 +102,16 @@ class PileEnergy {
                            const HeldPairs& held = {}) const;
   /// The Hessian's storage for one list of candidate pairs (see HessianPattern).
   HessianPattern hessianPattern(std::span<const IndexPair> pairs) const;
-  /// Writes the exact Hessian of Pi, N/m, into `h`, built by hessianPattern for these `pairs`
-  /// (with `held`: of Pi plus the held pairs' springs).
+  /// The storage of the block P^T H P of `basis` (unknowns: its coordinates) for these pairs.
+  HessianPattern hessianPattern(std::span<const IndexPair> pairs, const MirrorBasis& basis) const;
+  /// Points the slots of `h`, a block's storage for these pairs, at `basis`'s block in the
+  /// pattern it holds (both parities' blocks have one pattern, mirror_symmetry.hpp); throws
+  /// std::logic_error where an entry has no place in it.
+  void placeBlocks(std::span<const IndexPair> pairs, const MirrorBasis& basis,
+                   HessianPattern& h) const;
+  /// Writes the exact Hessian of Pi, N/m, or its mirror block, into `h`, built by hessianPattern
+  /// for these `pairs` (with `held`: of Pi plus the held pairs' springs). A block is summed on
+  /// one thread: a pair and its image add to the same entries.
   void hessian(const Eigen::VectorXd& u, std::span<const IndexPair> pairs, HessianPattern& h,
                const HeldPairs& held = {}) const;
   /// Per pair: non-zero where the gap is below `gap` (overlapping pairs included).

@@ -107,8 +107,10 @@ class MirrorBlocks : public testing::Test {
     const ParticleStore& p = plan_.world.particles;
     mirror_ = MirrorSymmetry::find(p, 0.0);
     ASSERT_TRUE(mirror_.has_value());
-    const PileEnergy energy(p, plan_.world.law, plan_.world.gravity);
-    VerletList list(plan_.settings.skin);
+    energy_.emplace(p, plan_.world.law, plan_.world.gravity);
+    const PileEnergy& energy = *energy_;
+    list_.emplace(plan_.settings.skin);
+    VerletList& list = *list_;
     list.update(p);
     pattern_ = energy.hessianPattern(list.pairs());
     // A symmetric displacement, so that the closed pairs' forces and directions vary.
@@ -117,34 +119,41 @@ class MirrorBlocks : public testing::Test {
     for (Eigen::Index q = 0; q < y.size(); ++q)
       y[q] = 1e-8 * std::sin(1.7 * static_cast<double>(q));
     u_ = symmetric.expand(y);
-    const std::vector<char> held = energy.pairsCloserThan(u_, list.pairs(), plan_.settings.skin);
-    energy.hessian(u_, list.pairs(), pattern_, {held, plan_.derived.linearStiffness});
+    held_ = energy.pairsCloserThan(u_, list.pairs(), plan_.settings.skin);
+    energy.hessian(u_, list.pairs(), pattern_, held());
     h_ = Eigen::MatrixXd(
         Eigen::SparseMatrix<double>(pattern_.lower.selfadjointView<Eigen::Lower>()));
     mass_ = energy.masses();
   }
 
+  HeldPairs held() const { return {held_, plan_.derived.linearStiffness}; }
+
   RunPlan plan_;
   std::optional<MirrorSymmetry> mirror_;
+  std::optional<PileEnergy> energy_;
+  std::optional<VerletList> list_;
+  std::vector<char> held_;
   HessianPattern pattern_;
   Eigen::VectorXd u_, mass_;
   Eigen::MatrixXd h_;
 };
 
-TEST_F(MirrorBlocks, ProjectAsTheProductsWithP) {
-  Eigen::SparseMatrix<double> pattern;
+TEST_F(MirrorBlocks, AreWrittenFromThePairsAsTheProductsWithP) {
+  const std::span<const IndexPair> pairs = list_->pairs();
+  HessianPattern shared;  // the first parity's storage
   for (const Parity parity : {Parity::Symmetric, Parity::Antisymmetric}) {
-    MirrorBasis basis(*mirror_, parity);
+    const MirrorBasis basis(*mirror_, parity);
     const Eigen::MatrixXd p = basisMatrix(basis, h_.rows());
     // Each column of P: one or two entries +-1, and the columns orthogonal.
     const Eigen::MatrixXd ptp = p.transpose() * p;
     EXPECT_LT((ptp - Eigen::MatrixXd(ptp.diagonal().asDiagonal())).cwiseAbs().maxCoeff(), 1e-15);
-    Eigen::SparseMatrix<double> block;
-    basis.project(pattern_.lower, 0, block);
+    HessianPattern block = energy_->hessianPattern(pairs, basis);
+    energy_->hessian(u_, pairs, block, held());
     const Eigen::MatrixXd expected = p.transpose() * h_ * p;
-    const Eigen::MatrixXd got =
-        Eigen::MatrixXd(Eigen::SparseMatrix<double>(block.selfadjointView<Eigen::Lower>()));
-    EXPECT_LT((got - expected).cwiseAbs().maxCoeff(), 1e-12 * h_.cwiseAbs().maxCoeff());
+    const auto dense = [](const HessianPattern& b) {
+      return Eigen::MatrixXd(Eigen::SparseMatrix<double>(b.lower.selfadjointView<Eigen::Lower>()));
+    };
+    EXPECT_LT((dense(block) - expected).cwiseAbs().maxCoeff(), 1e-12 * h_.cwiseAbs().maxCoeff());
     const Eigen::VectorXd v = Eigen::VectorXd::LinSpaced(h_.rows(), -1.0, 2.0);
     EXPECT_LT((basis.reduce(v) - p.transpose() * v).cwiseAbs().maxCoeff(), 1e-15);
     EXPECT_LT((basis.reduceDiagonal(mass_) - (p.transpose() * mass_.asDiagonal() * p).diagonal())
@@ -152,27 +161,25 @@ TEST_F(MirrorBlocks, ProjectAsTheProductsWithP) {
                   .maxCoeff(),
               1e-20);
     // Both parities share one pattern (newton_relax.cpp factorises both with one analysis):
-    // each block projected into the other's pattern is the same product.
-    if (pattern.rows() == 0) {
-      pattern = block;
-    } else {
-      ASSERT_EQ(pattern.nonZeros(), block.nonZeros());
-      EXPECT_TRUE(std::equal(block.innerIndexPtr(), block.innerIndexPtr() + block.nonZeros(),
-                             pattern.innerIndexPtr()));
-      EXPECT_TRUE(std::equal(block.outerIndexPtr(), block.outerIndexPtr() + block.outerSize() + 1,
-                             pattern.outerIndexPtr()));
-      basis.projectInto(pattern_.lower, pattern);
-      const Eigen::MatrixXd into =
-          Eigen::MatrixXd(Eigen::SparseMatrix<double>(pattern.selfadjointView<Eigen::Lower>()));
-      EXPECT_LT((into - expected).cwiseAbs().maxCoeff(), 1e-12 * h_.cwiseAbs().maxCoeff());
+    // each block placed in the other's storage is the same product.
+    if (shared.lower.rows() == 0) {
+      shared = std::move(block);
+      continue;
     }
+    const Eigen::SparseMatrix<double>& a = block.lower;
+    const Eigen::SparseMatrix<double>& b = shared.lower;
+    ASSERT_EQ(b.nonZeros(), a.nonZeros());
+    EXPECT_TRUE(std::equal(a.innerIndexPtr(), a.innerIndexPtr() + a.nonZeros(), b.innerIndexPtr()));
+    EXPECT_TRUE(
+        std::equal(a.outerIndexPtr(), a.outerIndexPtr() + a.outerSize() + 1, b.outerIndexPtr()));
+    energy_->placeBlocks(pairs, basis, shared);
+    energy_->hessian(u_, pairs, shared, held());
+    EXPECT_LT((dense(shared) - expected).cwiseAbs().maxCoeff(), 1e-12 * h_.cwiseAbs().maxCoeff());
   }
   // A pattern without one of the block's entries is refused.
-  MirrorBasis basis(*mirror_, Parity::Symmetric);
-  Eigen::SparseMatrix<double> block;
-  basis.project(pattern_.lower, 0, block);
-  block.prune([](Eigen::Index row, Eigen::Index col, double) { return row != col + 1; });
-  EXPECT_THROW(basis.projectInto(pattern_.lower, block), std::logic_error);
+  shared.lower.prune([](Eigen::Index row, Eigen::Index col, double) { return row != col + 1; });
+  EXPECT_THROW(energy_->placeBlocks(pairs, MirrorBasis(*mirror_, Parity::Symmetric), shared),
+               std::logic_error);
 }
 
 // At a symmetric state H commutes with the mirror, so the two blocks hold H's spectrum between
@@ -238,14 +245,12 @@ TEST(FillOrdering, GivesTheHalfPileLessFillByNestedDissectionThanByMinimumDegree
   const PileEnergy energy(p, plan.world.law, plan.world.gravity);
   VerletList list(plan.settings.skin);
   list.update(p);
-  HessianPattern h = energy.hessianPattern(list.pairs());
   const Eigen::VectorXd u = Eigen::VectorXd::Zero(energy.dofs());
   const std::vector<char> touching =
       energy.pairsCloserThan(u, list.pairs(), 1e-6 * plan.settings.skin);
+  HessianPattern h = energy.hessianPattern(list.pairs(), MirrorBasis(*mirror, Parity::Symmetric));
   energy.hessian(u, list.pairs(), h, {touching, plan.derived.linearStiffness});
-  MirrorBasis basis(*mirror, Parity::Symmetric);
-  Eigen::SparseMatrix<double> block;
-  basis.project(h.lower, 0, block);
+  const Eigen::SparseMatrix<double>& block = h.lower;
   const auto entries = [&](FillOrdering kind) {
     const std::vector<int> order = fillOrdering(kind, static_cast<int>(block.rows()),
                                                 block.outerIndexPtr(), block.innerIndexPtr());
