@@ -162,15 +162,4 @@ std::vector<std::int8_t> MirrorBasis::sides() const {
   return side;
 }
 
-std::pair<std::pair<int, int>, std::int8_t> MirrorBasis::target(Eigen::Index r,
-                                                                Eigen::Index c) const {
-  // In the lower triangle once at (max, min), twice on the diagonal where A = B but r != c.
-  const int a = coordinate_[static_cast<std::size_t>(r)];
-  const int b = coordinate_[static_cast<std::size_t>(c)];
-  if (a < 0 || b < 0) return {{-1, -1}, 0};
-  const int factor = sign_[static_cast<std::size_t>(r)] * sign_[static_cast<std::size_t>(c)] *
-                     (a == b && r != c ? 2 : 1);
-  return {{std::min(a, b), std::max(a, b)}, static_cast<std::int8_t>(factor)};
-}
-
 }  // namespace granpile

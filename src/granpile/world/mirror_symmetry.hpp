@@ -15,6 +15,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
+#include <algorithm>
 #include <cstdint>
 #include <optional>
 #include <utility>
@@ -75,7 +76,16 @@ class MirrorBasis {
   /// and its factor there (the signs, times 2 off H's diagonal where both ends are one
   /// coordinate); column -1 where it lands nowhere. Each entry with its transpose lands on
   /// (A, B) and (B, A), A and B the coordinates of r and c.
-  std::pair<std::pair<int, int>, std::int8_t> target(Eigen::Index r, Eigen::Index c) const;
+  /// (Inline: the pattern's build asks it three times per entry of H.)
+  std::pair<std::pair<int, int>, std::int8_t> target(Eigen::Index r, Eigen::Index c) const {
+    // In the lower triangle once at (max, min), twice on the diagonal where A = B but r != c.
+    const int a = coordinate_[static_cast<std::size_t>(r)];
+    const int b = coordinate_[static_cast<std::size_t>(c)];
+    if (a < 0 || b < 0) return {{-1, -1}, 0};
+    const int factor = sign_[static_cast<std::size_t>(r)] * sign_[static_cast<std::size_t>(c)] *
+                       (a == b && r != c ? 2 : 1);
+    return {{std::min(a, b), std::max(a, b)}, static_cast<std::int8_t>(factor)};
+  }
 
  private:
   Eigen::Index size_ = 0;
