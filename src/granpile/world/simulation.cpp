@@ -42,7 +42,7 @@ Simulation::Simulation(World world, const RelaxSettings& settings)
       spin_(settings.dt),
       rotates_(actsOnPolygons(world_.law)),
       neighbors_(settings.skin),
-      acceleration_(world_.particles.size()),
+      acceleration_(settings.method == RelaxMethod::Fire ? world_.particles.size() : 0),
       angularAcceleration_(rotates_ ? world_.particles.size() : 0),
       elasticLaw_(withoutDamping(world_.law)) {
   const ParticleStore& p = world_.particles;
@@ -56,7 +56,9 @@ Simulation::Simulation(World world, const RelaxSettings& settings)
   fire_.dt = settings.dt;
   fire_.alpha = kFireAlphaStart;
   damping_.gamma = settings.globalDamping;
-  gear_.start(p.position, p.velocity);
+  // Newton moves the particles without the integrator, whose six arrays held 144 MB at
+  // L = 3000.
+  if (settings.method != RelaxMethod::Newton) gear_.start(p.position, p.velocity);
   if (rotates_) spin_.start(p.angle, p.angularVelocity);
   neighbors_.build(world_.particles);
   // The domain: the initial bounding box, grown by its larger side in every direction.
@@ -350,14 +352,13 @@ std::vector<Contact> Simulation::contacts() const {
 SimulationState Simulation::state() const {
   SimulationState s;
   s.step = step_;
-  s.gear = gear_.scaledDerivatives();
   if (settings_.method == RelaxMethod::Newton) {
-    // Newton moves the particles without the integrator: its state is the iterate, at rest, so
-    // that a resumed run continues from it rather than from the pile it started from.
+    // Newton's state is the iterate, at rest, so that a resumed run continues from it rather
+    // than from the pile it started from.
     s.gear[0] = world_.particles.position;
-    for (std::size_t k = 1; k < s.gear.size(); ++k) {
-      std::fill(s.gear[k].begin(), s.gear[k].end(), Vec2{});
-    }
+    for (std::size_t k = 1; k < s.gear.size(); ++k) s.gear[k].assign(s.gear[0].size(), Vec2{});
+  } else {
+    s.gear = gear_.scaledDerivatives();
   }
   if (rotates_) s.spin = spin_.scaledDerivatives();
   s.pairs.assign(neighbors_.pairs().begin(), neighbors_.pairs().end());
@@ -394,7 +395,12 @@ void Simulation::restore(const SimulationState& s) {
                                       s.damping.position.size(), p.size()));
   }
   step_ = s.step;
-  gear_.restore(s.gear, p.position, p.velocity);
+  if (settings_.method == RelaxMethod::Newton) {
+    std::copy(s.gear[0].begin(), s.gear[0].end(), p.position.begin());
+    std::fill(p.velocity.begin(), p.velocity.end(), Vec2{});
+  } else {
+    gear_.restore(s.gear, p.position, p.velocity);
+  }
   if (rotates_) spin_.restore(s.spin, p.angle, p.angularVelocity);
   neighbors_.restore(s.pairs, s.listBuiltAt, s.listBuilds);
   keRisingChecks_ = s.keRisingChecks;
