@@ -61,6 +61,7 @@ constexpr double kSufficientDecrease = 1e-4;       // Armijo's constant
 constexpr int kMaxHalvings = 50;                   // a step shorter than 2^-50 of Newton's: give up
 constexpr int kInverseIterations = 40;             // for the negative-curvature direction
 constexpr int kMaxEscapes = 20;                    // saddles left before the run gives up
+constexpr double kEscapeShiftStep = 16.0;          // the search for the escape's shift
 constexpr double kWarmStartResidual = 1e-3;        // the linear warm start stops here
 constexpr double kTouchingGap = 1e-6;              // gaps below this fraction of the skin: touching
 constexpr double kMirrorTolerance = 1e-9;          // images this close, in skins, are made exact
@@ -370,9 +371,22 @@ RelaxResult Simulation::relaxByNewton(const CheckCallback& onCheck) {
       if (result.negativeCurvatureEscapes >= kMaxEscapes) return finish(RelaxEnding::StepLimit);
       // A saddle: the most negative curvature direction of M^-1 H, by inverse iteration with a
       // shift that makes H + sigma M positive definite.
-      // sigma within a factor 2 above -lambda_min, so that the iteration converges fast.
+      // sigma within a factor 2 above -lambda_min, so that the iteration converges fast: steps
+      // of 16 from 1e-12 of the shift's scale, then two bisections of the last step (doubling
+      // from there had taken about 20 factorisations of the whole H per escape).
       double sigma = 1e-12 * baseShift;
-      while (!solver->factoriseShifted(h.lower, mass, sigma, hPattern)) sigma *= 2.0;
+      double tooLow = 0.0;  // the largest shift found not to suffice
+      while (!solver->factoriseShifted(h.lower, mass, sigma, hPattern)) {
+        tooLow = sigma;
+        sigma *= kEscapeShiftStep;
+      }
+      bool factorised = true;  // the last factorisation is H + sigma M's
+      for (int k = 0; k < 2 && tooLow > 0.0; ++k) {
+        const double middle = std::sqrt(tooLow * sigma);
+        factorised = solver->factoriseShifted(h.lower, mass, middle, hPattern);
+        (factorised ? sigma : tooLow) = middle;
+      }
+      if (!factorised) solver->factoriseShifted(h.lower, mass, sigma, hPattern);
       noteFactorisation();
       Eigen::VectorXd v = Eigen::VectorXd::LinSpaced(x.size(), 1.0, 2.0);
       for (int k = 0; k < kInverseIterations; ++k) {
