@@ -384,7 +384,11 @@ RelaxResult Simulation::relaxByNewton(const CheckCallback& onCheck) {
       for (int k = 0; k < 2 && tooLow > 0.0; ++k) {
         const double middle = std::sqrt(tooLow * sigma);
         factorised = solver->factoriseShifted(h.lower, mass, middle, hPattern);
-        (factorised ? sigma : tooLow) = middle;
+        if (factorised) {
+          sigma = middle;
+        } else {
+          tooLow = middle;
+        }
       }
       if (!factorised) solver->factoriseShifted(h.lower, mass, sigma, hPattern);
       noteFactorisation();

@@ -200,45 +200,45 @@ HessianPattern PileEnergy::hessianPattern(std::span<const IndexPair> pairs) cons
   return h;
 }
 
-namespace {
-
-// The whole H's lower-triangle entries (row, column) of a grain's own block from its first
-// unknown, in HessianPattern::selfSlot's order, and of a pair block between the first unknowns
-// lo < hi, in pairSlot's.
-std::array<std::pair<long, long>, 3> selfEntries(long first) {
-  return {{{first, first}, {first + 1, first}, {first + 1, first + 1}}};
+template <class Fn>
+void PileEnergy::forEachBlockEntry(std::span<const IndexPair> pairs, Fn&& fn) const {
+  // (row, column) in the whole H's lower triangle: a grain's own block from its first unknown g
+  // in HessianPattern::selfSlot's order, a pair block between first unknowns lo < hi in
+  // pairSlot's.
+  for (std::size_t g = 0; g < mobile_.size(); ++g) {
+    const auto first = static_cast<long>(2 * g);
+    const std::array<std::pair<long, long>, 3> own{
+        {{first, first}, {first + 1, first}, {first + 1, first + 1}}};
+    for (std::size_t m = 0; m < own.size(); ++m) fn(false, g, m, own[m]);
+  }
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    const long ui = unknown_[pairs[k].i], uj = unknown_[pairs[k].j];
+    if (ui < 0 || uj < 0) continue;
+    const long lo = std::min(ui, uj), hi = std::max(ui, uj);
+    const std::array<std::pair<long, long>, 4> between{
+        {{hi, lo}, {hi, lo + 1}, {hi + 1, lo}, {hi + 1, lo + 1}}};
+    for (std::size_t m = 0; m < between.size(); ++m) fn(true, k, m, between[m]);
+  }
 }
-std::array<std::pair<long, long>, 4> pairEntries(long lo, long hi) {
-  return {{{hi, lo}, {hi, lo + 1}, {hi + 1, lo}, {hi + 1, lo + 1}}};
-}
-
-}  // namespace
 
 HessianPattern PileEnergy::hessianPattern(std::span<const IndexPair> pairs,
                                           const MirrorBasis& basis) const {
   // Each column's rows by a counting sort of the entries' places, then sorted and merged.
-  const auto forEachEntry = [&](auto&& fn) {
-    for (std::size_t g = 0; g < mobile_.size(); ++g) {
-      for (const auto& [r, c] : selfEntries(static_cast<long>(2 * g))) fn(basis.target(r, c).first);
-    }
-    for (const IndexPair pair : pairs) {
-      const long ui = unknown_[pair.i], uj = unknown_[pair.j];
-      if (ui < 0 || uj < 0) continue;
-      for (const auto& [r, c] : pairEntries(std::min(ui, uj), std::max(ui, uj))) {
-        fn(basis.target(r, c).first);
-      }
-    }
+  const auto forEachPlace = [&](auto&& fn) {
+    forEachBlockEntry(pairs, [&](bool, std::size_t, std::size_t, std::pair<long, long> entry) {
+      const std::pair<int, int> place = basis.target(entry.first, entry.second).first;
+      if (place.first >= 0) fn(place);
+    });
   };
   const auto n = static_cast<std::size_t>(basis.size());
   std::vector<int> start(n + 1, 0);
-  forEachEntry([&](std::pair<int, int> place) {
-    if (place.first >= 0) ++start[static_cast<std::size_t>(place.first) + 1];
-  });
+  forEachPlace(
+      [&](std::pair<int, int> place) { ++start[static_cast<std::size_t>(place.first) + 1]; });
   std::partial_sum(start.begin(), start.end(), start.begin());
   std::vector<int> rows(static_cast<std::size_t>(start.back()));
   std::vector<int> next(start.begin(), start.end() - 1);
-  forEachEntry([&](std::pair<int, int> place) {
-    if (place.first >= 0) rows[static_cast<std::size_t>(next[place.first]++)] = place.second;
+  forEachPlace([&](std::pair<int, int> place) {
+    rows[static_cast<std::size_t>(next[static_cast<std::size_t>(place.first)]++)] = place.second;
   });
   HessianPattern h;
   h.lower.resize(basis.size(), basis.size());
@@ -263,7 +263,14 @@ void PileEnergy::placeBlocks(std::span<const IndexPair> pairs, const MirrorBasis
                              HessianPattern& h) const {
   const int* outer = h.lower.outerIndexPtr();
   const int* inner = h.lower.innerIndexPtr();
-  const auto place = [&](std::pair<long, long> entry, int& slot, std::int8_t& factor) {
+  h.selfSlot.resize(mobile_.size());
+  h.selfFactor.resize(mobile_.size());
+  h.pairSlot.assign(pairs.size(), {-1, -1, -1, -1});
+  h.pairFactor.assign(pairs.size(), {0, 0, 0, 0});
+  forEachBlockEntry(pairs, [&](bool pair, std::size_t k, std::size_t m,
+                               std::pair<long, long> entry) {
+    int& slot = pair ? h.pairSlot[k][m] : h.selfSlot[k][m];
+    std::int8_t& factor = pair ? h.pairFactor[k][m] : h.selfFactor[k][m];
     const auto [at, f] = basis.target(entry.first, entry.second);
     slot = -1;
     factor = 0;
@@ -276,25 +283,7 @@ void PileEnergy::placeBlocks(std::span<const IndexPair> pairs, const MirrorBasis
     }
     slot = static_cast<int>(found - inner);
     factor = f;
-  };
-  h.selfSlot.resize(mobile_.size());
-  h.selfFactor.resize(mobile_.size());
-  for (std::size_t g = 0; g < mobile_.size(); ++g) {
-    const auto entries = selfEntries(static_cast<long>(2 * g));
-    for (std::size_t m = 0; m < entries.size(); ++m) {
-      place(entries[m], h.selfSlot[g][m], h.selfFactor[g][m]);
-    }
-  }
-  h.pairSlot.assign(pairs.size(), {-1, -1, -1, -1});
-  h.pairFactor.assign(pairs.size(), {0, 0, 0, 0});
-  for (std::size_t k = 0; k < pairs.size(); ++k) {
-    const long ui = unknown_[pairs[k].i], uj = unknown_[pairs[k].j];
-    if (ui < 0 || uj < 0) continue;
-    const auto entries = pairEntries(std::min(ui, uj), std::max(ui, uj));
-    for (std::size_t m = 0; m < entries.size(); ++m) {
-      place(entries[m], h.pairSlot[k][m], h.pairFactor[k][m]);
-    }
-  }
+  });
 }
 
 void PileEnergy::hessian(const Eigen::VectorXd& u, std::span<const IndexPair> pairs,
@@ -304,7 +293,7 @@ void PileEnergy::hessian(const Eigen::VectorXd& u, std::span<const IndexPair> pa
   }
   double* value = h.lower.valuePtr();
   std::fill(value, value + h.lower.nonZeros(), 0.0);
-  const bool block = !h.pairFactor.empty();  // a mirror block: factors, and slots -1
+  const bool block = h.isMirrorBlock();  // factors, and slots -1
   const auto add = [&](int slot, std::int8_t factor, double v) {
     if (!block) {
       value[slot] += v;

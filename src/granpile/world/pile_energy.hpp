@@ -65,6 +65,9 @@ struct HessianPattern {
   /// diagonal are one coordinate), a slot -1 where its entry lands nowhere. Empty for H itself.
   std::vector<std::array<std::int8_t, 4>> pairFactor;
   std::vector<std::array<std::int8_t, 3>> selfFactor;
+  /// Whether this is a mirror block's storage (every mobile grain has its factors; a block
+  /// without candidate pairs has no pair factors).
+  bool isMirrorBlock() const { return !selfFactor.empty(); }
 };
 
 /// Pairs that a Newton step holds closed although they are open: each held pair whose overlap
@@ -132,6 +135,10 @@ class PileEnergy {
                       const HeldPairs& held, const PairBlocks& blocks, Fn&& fn) const {
     forEachPair(u, pairs, held, blocks, fn, [](std::size_t, double) {});
   }
+  // fn(isPair, grain or pair index, m, (row, column)) for the m-th whole-H lower entry of each
+  // mobile grain's own block and of each pair block between two mobile grains.
+  template <class Fn>
+  void forEachBlockEntry(std::span<const IndexPair> pairs, Fn&& fn) const;
   // A Verlet list's blocks, or one block below kMinParallelLoop pairs or for another list.
   PairBlocks blocksOf(std::span<const IndexPair> pairs) const;
   Vec2 displacement(const Eigen::VectorXd& u, std::size_t i) const;

@@ -182,6 +182,21 @@ TEST_F(MirrorBlocks, AreWrittenFromThePairsAsTheProductsWithP) {
                std::logic_error);
 }
 
+// Without candidate pairs H is zero, and so is its block: the storage holds each coordinate's
+// diagonal, and the grains on the axis (one coordinate each) find no slot for their other one.
+TEST_F(MirrorBlocks, AreZeroForAListWithoutPairs) {
+  const MirrorBasis basis(*mirror_, Parity::Symmetric);
+  HessianPattern block = energy_->hessianPattern({}, basis);
+  energy_->hessian(u_, {}, block);
+  ASSERT_TRUE(block.isMirrorBlock());
+  ASSERT_EQ(block.lower.rows(), basis.size());
+  EXPECT_GE(block.lower.nonZeros(), basis.size());
+  EXPECT_EQ(Eigen::Map<const Eigen::VectorXd>(block.lower.valuePtr(), block.lower.nonZeros())
+                .cwiseAbs()
+                .maxCoeff(),
+            0.0);
+}
+
 // At a symmetric state H commutes with the mirror, so the two blocks hold H's spectrum between
 // them: the eigenvalues of (P^T P)^-1/2 P^T H P (P^T P)^-1/2 over both parities are H's.
 TEST_F(MirrorBlocks, HoldTheWholeSpectrumOfTheHessian) {
