@@ -11,10 +11,11 @@
 // The linear solves reuse work near the solution, where H changes by the few contacts that opened
 // or closed: the last sparse Cholesky factorisation (sparse_cholesky.hpp: simplicial LDL^T or
 // supernodal LL^T) preconditions conjugate gradients on the new H, where at most a dozen contacts
-// changed since it, to a tolerance that tightens with the residual down to what the target needs
-// (an inexact Newton method). Earlier, or when they fail to converge within a few iterations, H is
-// factorised anew, with the smallest shift mu M (M the masses) that makes it positive definite
-// where a grain has lost its contacts or compressed contacts have made it indefinite.
+// (fewer after an attempt failed) changed since it, to a tolerance that tightens with the residual
+// down to what the target needs (an inexact Newton method). Earlier, or when they fail to converge
+// within a few iterations, H is factorised anew, with the smallest shift mu M (M the masses) that
+// makes it positive definite where a grain has lost its contacts or compressed contacts have made
+// it indefinite.
 //
 // A pile that is its own mirror image (mirror_symmetry.hpp: the paper's piles) stays symmetric
 // under these steps, so they are solved on the symmetric block of H alone, half the unknowns.
@@ -133,7 +134,10 @@ class DirectionSolver {
       cg.compute(h);
       Eigen::VectorXd d = cg.solve(-g);
       cgIterations_ += cg.iterations();
-      if (cg.info() == Eigen::Success && d.dot(g) < 0.0) return d;
+      cgFailed_ = cg.info() != Eigen::Success || d.dot(g) >= 0.0;
+      if (!cgFailed_) return d;
+    } else {
+      cgFailed_ = false;
     }
     // From a quarter of the last shift needed, not from zero. Where H stays indefinite over many
     // iterations (a pile near a saddle) a quarter keeps failing, costing a second factorisation
@@ -159,6 +163,8 @@ class DirectionSolver {
   }
   long factorisations() const { return factorisations_; }
   long cgIterations() const { return cgIterations_; }
+  /// Whether the last direction tried conjugate gradients and they failed.
+  bool cgFailed() const { return cgFailed_; }
 
  private:
   SparseCholesky f_;
@@ -167,6 +173,7 @@ class DirectionSolver {
   bool valid_ = false;
   long factorisations_ = 0;
   long cgIterations_ = 0;
+  bool cgFailed_ = false;
   double lastShift_ = 0.0;  // the shift of the last direction by factorisation
   long skipLower_ = 0;      // directions left that start at lastShift_, not a quarter of it
   long skipBackoff_ = 0;    // how many the last failure of a quarter set
@@ -299,13 +306,19 @@ RelaxResult Simulation::relaxByNewton(const CheckCallback& onCheck) {
     xFactorised = x;
     patternFactorised = hPattern;
   };
+  // An attempt that fails lowers the limit below its count for the rest of the run: at L = 3000
+  // five attempts after 12 changes each failed in the last iterations, 1.8 s apiece.
+  long maxChangedForCg = kMaxChangedForCg;
+  long changedForCg = 0;  // the count the last attempt was made after
   const auto fewContactsChanged = [&] {
+    changedForCg = 0;
     if (patternFactorised != hPattern) return true;  // other pairs: no count
     const std::vector<char> before = energy->pairsCloserThan(xFactorised, neighbors_.pairs(), 0.0);
     const std::vector<char> now = energy->pairsCloserThan(x, neighbors_.pairs(), 0.0);
     long changed = 0;
     for (std::size_t k = 0; k < now.size(); ++k) changed += before[k] != now[k] ? 1 : 0;
-    return changed <= kMaxChangedForCg;
+    changedForCg = changed;
+    return changed <= maxChangedForCg;
   };
   neighbors_.update(p);
   double pi = energy->energy(x, neighbors_.pairs());
@@ -445,6 +458,9 @@ RelaxResult Simulation::relaxByNewton(const CheckCallback& onCheck) {
         factorisedExact || (residual < kCgResidual && fewContactsChanged()), systemMass(),
         1e-6 * baseShift);
     const Eigen::VectorXd d = symmetric ? symmetric->expand(systemStep) : systemStep;
+    if (solver->cgFailed() && !factorisedExact && changedForCg > 0) {
+      maxChangedForCg = changedForCg - 1;
+    }
     noteFactorisation();
     const double slope = g.dot(d);
     const double reference = *std::max_element(recent.begin(), recent.end());
