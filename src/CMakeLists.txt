@@ -8,6 +8,7 @@ add_library(granpile_core STATIC
   granpile/world/simulation.cpp
   granpile/world/pile_energy.cpp
   granpile/world/newton_relax.cpp
+  granpile/world/local_relax.cpp
   granpile/world/sparse_cholesky.cpp
   granpile/world/amd_ordering.cpp
   granpile/world/fill_ordering.cpp

@@ -21,6 +21,7 @@ add_executable(granpile_tests
   physics/polygon_dynamics_test.cpp
   physics/polygon_pile_test.cpp
   physics/newton_test.cpp
+  physics/local_relax_test.cpp
   cli/cli_test.cpp
   cli/bad_scenarios_test.cpp
   cli/restart_test.cpp

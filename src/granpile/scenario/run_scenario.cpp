@@ -152,6 +152,7 @@ nlohmann::json summaryJson(const RunOutcome& o) {
                                                   : "simplicial"},
                             {"factorisations", o.relax.factorisations},
                             {"cg_iterations", o.relax.cgIterations},
+                            {"local_iterations", o.relax.localIterations},
                             {"coarse_piles", coarsePilesJson(o.coarsePiles)},
                             {"residuals", o.relax.newtonResiduals}}
            : nlohmann::json(nullptr)},

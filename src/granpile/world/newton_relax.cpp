@@ -17,6 +17,10 @@
 // makes it positive definite where a grain has lost its contacts or compressed contacts have made
 // it indefinite.
 //
+// Near the end, a step that changed a few contacts is followed by steps of the grains near them
+// alone, the rest of the pile held (local_relax.hpp): the last contacts to open often do so one
+// after another, a few per whole-pile step.
+//
 // A pile that is its own mirror image (mirror_symmetry.hpp: the paper's piles) stays symmetric
 // under these steps, so they are solved on the symmetric block of H alone, half the unknowns.
 //
@@ -42,6 +46,7 @@
 #include <unordered_set>
 #include <utility>
 
+#include "granpile/world/local_relax.hpp"
 #include "granpile/world/mirror_symmetry.hpp"
 #include "granpile/world/pile_energy.hpp"
 #include "granpile/world/simulation.hpp"
@@ -67,6 +72,11 @@ constexpr double kWarmStartResidual = 1e-3;        // the linear warm start stop
 constexpr double kTouchingGap = 1e-6;              // gaps below this fraction of the skin: touching
 constexpr double kMirrorTolerance = 1e-9;          // images this close, in skins, are made exact
 constexpr long kNestedDissectionUnknowns = 60000;  // the half pile's block ordered by METIS
+constexpr double kLocalResidual = 0.1;             // below this, a step that changed at most
+constexpr long kMaxChangedForLocal = 64;           // this many contacts is followed by local
+constexpr double kLocalRadius = 6.0;               // steps of the grains this many diameters
+constexpr int kMaxLocalIterations = 20;            // from them (local_relax.hpp), at most these
+constexpr double kLocalTolerance = 1e-2;           // to this fraction of the step's residual
 
 // Eigen's preconditioner interface around a factorisation made for an earlier Hessian.
 class EarlierFactorisation {
@@ -320,9 +330,41 @@ RelaxResult Simulation::relaxByNewton(const CheckCallback& onCheck) {
     changedForCg = changed;
     return changed <= maxChangedForCg;
   };
+  // After a step from a residual below kLocalResidual that changed a few contacts, the grains
+  // near them take steps of their own (local_relax.hpp): a crack that opens a few contacts per
+  // whole-pile step runs to its end there.
+  const double diameter = 2.0 * *std::max_element(p.radius.begin(), p.radius.end());
+  const Eigen::VectorXd pairWeight =  // P^T P, to project a displacement onto the symmetric ones
+      symmetric ? symmetric->reduceDiagonal(Eigen::VectorXd::Ones(exact.dofs()))
+                : Eigen::VectorXd();
+  double pi = 0.0;
+  std::deque<double> recent;  // the last accepted energies
+  const auto relaxNearChanges = [&](const std::vector<char>& closedBefore, double residual) {
+    const std::vector<char> closedNow = energy->pairsCloserThan(x, neighbors_.pairs(), 0.0);
+    std::vector<std::size_t> changed;
+    for (std::size_t k = 0; k < closedNow.size(); ++k) {
+      if (closedNow[k] != closedBefore[k]) changed.push_back(k);
+    }
+    if (changed.empty() || static_cast<long>(changed.size()) > kMaxChangedForLocal) return;
+    const LocalRelaxSettings local{kLocalRadius * diameter,
+                                   world_.gravity,
+                                   std::max(kLocalTolerance * residual, 0.1 * settings_.residual),
+                                   kMaxLocalIterations,
+                                   settings_.skin,
+                                   1e-6 * baseShift};
+    const LocalRelaxResult r =
+        relaxAround(*energy, neighbors_.pairs(), changed, p.position, local, x);
+    if (r.iterations == 0) return;
+    // The region's steps keep a symmetric state symmetric only to round-off.
+    if (symmetric) x = symmetric->expand(symmetric->reduce(x).cwiseQuotient(pairWeight));
+    moveTo(x);
+    pi = energy->energy(x, neighbors_.pairs());
+    recent.back() = pi;
+    result.localIterations += r.iterations;
+  };
   neighbors_.update(p);
-  double pi = energy->energy(x, neighbors_.pairs());
-  std::deque<double> recent{pi};  // the last accepted energies
+  pi = energy->energy(x, neighbors_.pairs());
+  recent.assign(1, pi);
   // The state check recomputes the forces from the absolute positions X + u, whose grid of
   // about 1e-17 m limits that residual to a few 1e-9 of a weight; the iteration's own residual
   // (displacement form, pile_energy.hpp) is the one that converged, and the check reports it.
@@ -465,6 +507,10 @@ RelaxResult Simulation::relaxByNewton(const CheckCallback& onCheck) {
     const double slope = g.dot(d);
     const double reference = *std::max_element(recent.begin(), recent.end());
     double t = std::min(1.0, settings_.skin / d.cwiseAbs().maxCoeff());
+    const bool mayGoLocal = !holding && residual < kLocalResidual;
+    const long buildBefore = neighbors_.builds();
+    const std::vector<char> closedBefore =
+        mayGoLocal ? energy->pairsCloserThan(x, neighbors_.pairs(), 0.0) : std::vector<char>{};
     bool accepted = false;
     for (int halvings = 0; halvings <= kMaxHalvings && !accepted; ++halvings, t *= 0.5) {
       const Eigen::VectorXd trialX = x + t * d;
@@ -490,6 +536,7 @@ RelaxResult Simulation::relaxByNewton(const CheckCallback& onCheck) {
     }
     recent.push_back(pi);
     if (recent.size() > kEnergyMemory) recent.pop_front();
+    if (mayGoLocal && neighbors_.builds() == buildBefore) relaxNearChanges(closedBefore, residual);
   }
 }
 

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
@@ -12,6 +13,18 @@
 #include "granpile/core/parallel.hpp"
 
 namespace granpile {
+namespace {
+
+// A contact's block b = k n n^T - (f/r)(I - n n^T), (xx, xz, zz): on both grains' diagonals,
+// -b between them.
+std::array<double, 3> contactBlock(Vec2 n, double dist, double f, double stiffness) {
+  const double geometric = f / dist;
+  return {stiffness * n.x * n.x - geometric * (1.0 - n.x * n.x),
+          (stiffness + geometric) * n.x * n.z,
+          stiffness * n.z * n.z - geometric * (1.0 - n.z * n.z)};
+}
+
+}  // namespace
 
 PileEnergy::PileEnergy(const ParticleStore& particles, const ContactLaw& law, double gravity)
     : law_(withoutDamping(law)),
@@ -318,12 +331,7 @@ void PileEnergy::hessian(const Eigen::VectorXd& u, std::span<const IndexPair> pa
   forEachContact(
       u, pairs, held, blocks,
       [&](std::size_t, std::size_t k, Vec2 n, double dist, double f, double stiffness, double) {
-        // The block b = k n n^T - (f/r)(I - n n^T): on both diagonals, -b between the
-        // grains.
-        const double geometric = f / dist;
-        const double xx = stiffness * n.x * n.x - geometric * (1.0 - n.x * n.x);
-        const double xz = (stiffness + geometric) * n.x * n.z;
-        const double zz = stiffness * n.z * n.z - geometric * (1.0 - n.z * n.z);
+        const auto [xx, xz, zz] = contactBlock(n, dist, f, stiffness);
         addSelf(unknown_[pairs[k].i], xx, xz, zz);
         addSelf(unknown_[pairs[k].j], xx, xz, zz);
         const std::array<int, 4>& s = h.pairSlot[k];
@@ -334,6 +342,40 @@ void PileEnergy::hessian(const Eigen::VectorXd& u, std::span<const IndexPair> pa
         add(s[2], w[2], -xz);
         add(s[3], w[3], -zz);
       });
+}
+
+Eigen::SparseMatrix<double> PileEnergy::localHessian(const Eigen::VectorXd& u,
+                                                     std::span<const IndexPair> pairs,
+                                                     std::span<const int> localGrain,
+                                                     int grains) const {
+  const Eigen::Index size = 2 * static_cast<Eigen::Index>(grains);
+  std::vector<Eigen::Triplet<double>> entries;  // summed where they repeat
+  entries.reserve(static_cast<std::size_t>(size) + 10 * pairs.size());
+  for (int l = 0; l < size; ++l) entries.emplace_back(l, l, 0.0);  // the whole diagonal
+  const auto addSelf = [&](int l, const std::array<double, 3>& b) {
+    entries.emplace_back(2 * l, 2 * l, b[0]);
+    entries.emplace_back(2 * l + 1, 2 * l, b[1]);
+    entries.emplace_back(2 * l + 1, 2 * l + 1, b[2]);
+  };
+  // One block of pairs, on one thread: the entries go to one list.
+  const PairBlocks one{{0, static_cast<std::uint32_t>(pairs.size())}, reference_.size()};
+  forEachContact(
+      u, pairs, {}, one,
+      [&](std::size_t, std::size_t k, Vec2 n, double dist, double f, double stiffness, double) {
+        const std::array<double, 3> b = contactBlock(n, dist, f, stiffness);
+        const int li = localGrain[pairs[k].i], lj = localGrain[pairs[k].j];
+        if (li >= 0) addSelf(li, b);
+        if (lj >= 0) addSelf(lj, b);
+        if (li < 0 || lj < 0) return;
+        const int lo = std::min(li, lj), hi = std::max(li, lj);
+        entries.emplace_back(2 * hi, 2 * lo, -b[0]);
+        entries.emplace_back(2 * hi, 2 * lo + 1, -b[1]);
+        entries.emplace_back(2 * hi + 1, 2 * lo, -b[1]);
+        entries.emplace_back(2 * hi + 1, 2 * lo + 1, -b[2]);
+      });
+  Eigen::SparseMatrix<double> lower(size, size);
+  lower.setFromTriplets(entries.begin(), entries.end());
+  return lower;
 }
 
 std::vector<char> PileEnergy::pairsCloserThan(const Eigen::VectorXd& u,

@@ -117,6 +117,14 @@ class PileEnergy {
   /// one thread: a pair and its image add to the same entries.
   void hessian(const Eigen::VectorXd& u, std::span<const IndexPair> pairs, HessianPattern& h,
                const HeldPairs& held = {}) const;
+  /// The lower triangle of H's principal block on the unknowns of the particles i with
+  /// localGrain[i] >= 0 (particle i's ux and uz at 2 localGrain[i] and 2 localGrain[i] + 1, for
+  /// `grains` local grains), from these pairs (all pairs of those particles, for the whole block).
+  Eigen::SparseMatrix<double> localHessian(const Eigen::VectorXd& u,
+                                           std::span<const IndexPair> pairs,
+                                           std::span<const int> localGrain, int grains) const;
+  /// The first unknown (ux; uz follows) of particle i, or -1 where it is fixed.
+  long unknownOf(std::size_t particle) const { return unknown_[particle]; }
   /// Per pair: non-zero where the gap is below `gap` (overlapping pairs included).
   std::vector<char> pairsCloserThan(const Eigen::VectorXd& u, std::span<const IndexPair> pairs,
                                     double gap) const;

@@ -61,6 +61,7 @@ struct RelaxResult {
   double residualFromPositions = 0.0;  ///< Newton: the residual recomputed from the positions
   long factorisations = 0;             ///< Newton: sparse LDL^T factorisations done
   long cgIterations = 0;               ///< Newton: conjugate-gradient iterations done
+  long localIterations = 0;            ///< Newton: steps of the grains near changed contacts
   RelaxEnding ending = RelaxEnding::StepLimit;  ///< why it ended
   std::string reason;                           ///< for Aborted: what went wrong, step and particle
   bool converged() const { return ending == RelaxEnding::Static; }  ///< reached static state
