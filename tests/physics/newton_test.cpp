@@ -257,6 +257,31 @@ TEST_P(NewtonLaw, ReachesMdsStaticStateQuadraticallyAndAtAMinimum) {
   }
 }
 
+// The local steps near a few changed contacts (world/local_relax.hpp), which run in large piles
+// only, switched on for an L = 100 pile from the lattice: the same static state, still symmetric
+// and a minimum.
+TEST_P(NewtonLaw, StepsNearChangedContactsReachTheSameStaticState) {
+  const std::vector<std::string> options{"pile.L=100", "relax.residual=1e-12",
+                                         "relax.method=\"newton\"", "relax.coarse_start=false"};
+  const RunOutcome plain = relaxPaperPile(GetParam(), options);
+  RunPlan plan = planPaperPile(GetParam(), options);
+  plan.settings.newtonLocalMinGrains = 0;
+  const RunOutcome local = runPlan(plan);
+  ASSERT_TRUE(plain.relax.converged()) << plain.relax.reason;
+  ASSERT_TRUE(local.relax.converged()) << local.relax.reason;
+  EXPECT_EQ(plain.relax.localIterations, 0);
+  EXPECT_GT(local.relax.localIterations, 0);
+  EXPECT_TRUE(local.relax.minimumVerified);
+  EXPECT_TRUE(local.relax.mirrorSymmetric);
+  EXPECT_LT(local.relax.last.maxResidual, 1e-12);
+  EXPECT_EQ(contactSet(plain), contactSet(local));
+  double largest = 0.0;
+  for (std::size_t i = 0; i < plain.particles.size(); ++i) {
+    largest = std::max(largest, length(plain.particles.position[i] - local.particles.position[i]));
+  }
+  EXPECT_LT(largest, 1e-15);  // m, against overlaps of about 1e-7 m
+}
+
 INSTANTIATE_TEST_SUITE_P(Laws, NewtonLaw, testing::Values("linear", "hertz"));
 
 // A disk (index 3) balanced on top of a fixed one (index 0), with two more fixed disks at

@@ -121,6 +121,7 @@ std::vector<CoarsePileSolve> startFrom(RunPlan& plan, const CoarseCheck& onCheck
   RunPlan coarse = planRun(spec);
   coarse.settings.residual = std::max(coarse.settings.residual, kCoarseResidual);
   coarse.settings.newtonVerifyMinimum = checkMinimum;
+  coarse.settings.newtonLocalMinGrains = plan.settings.newtonLocalMinGrains;
   const std::vector<Vec2> lattice = coarse.world.particles.position;  // before its own start
   std::vector<CoarsePileSolve> solves = startFrom(coarse, onCheck, false);
 

@@ -332,7 +332,8 @@ RelaxResult Simulation::relaxByNewton(const CheckCallback& onCheck) {
   };
   // After a step from a residual below kLocalResidual that changed a few contacts, the grains
   // near them take steps of their own (local_relax.hpp): a crack that opens a few contacts per
-  // whole-pile step runs to its end there.
+  // whole-pile step runs to its end there. Only in large piles (RelaxSettings::
+  // newtonLocalMinGrains): in smaller ones a whole-pile step costs little more.
   const double diameter = 2.0 * *std::max_element(p.radius.begin(), p.radius.end());
   const Eigen::VectorXd pairWeight =  // P^T P, to project a displacement onto the symmetric ones
       symmetric ? symmetric->reduceDiagonal(Eigen::VectorXd::Ones(exact.dofs()))
@@ -507,7 +508,8 @@ RelaxResult Simulation::relaxByNewton(const CheckCallback& onCheck) {
     const double slope = g.dot(d);
     const double reference = *std::max_element(recent.begin(), recent.end());
     double t = std::min(1.0, settings_.skin / d.cwiseAbs().maxCoeff());
-    const bool mayGoLocal = !holding && residual < kLocalResidual;
+    const bool mayGoLocal =
+        !holding && residual < kLocalResidual && exact.dofs() >= 2 * settings_.newtonLocalMinGrains;
     const long buildBefore = neighbors_.builds();
     const std::vector<char> closedBefore =
         mayGoLocal ? energy->pairsCloserThan(x, neighbors_.pairs(), 0.0) : std::vector<char>{};

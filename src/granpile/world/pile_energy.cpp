@@ -349,9 +349,9 @@ Eigen::SparseMatrix<double> PileEnergy::localHessian(const Eigen::VectorXd& u,
                                                      std::span<const int> localGrain,
                                                      int grains) const {
   const Eigen::Index size = 2 * static_cast<Eigen::Index>(grains);
-  std::vector<Eigen::Triplet<double>> entries;  // summed where they repeat
-  entries.reserve(static_cast<std::size_t>(size) + 10 * pairs.size());
-  for (int l = 0; l < size; ++l) entries.emplace_back(l, l, 0.0);  // the whole diagonal
+  // Summed where they repeat; first the whole diagonal.
+  std::vector<Eigen::Triplet<double>> entries(static_cast<std::size_t>(size));
+  for (int l = 0; l < size; ++l) entries[static_cast<std::size_t>(l)] = {l, l, 0.0};
   const auto addSelf = [&](int l, const std::array<double, 3>& b) {
     entries.emplace_back(2 * l, 2 * l, b[0]);
     entries.emplace_back(2 * l + 1, 2 * l, b[1]);

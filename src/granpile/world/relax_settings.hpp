@@ -49,6 +49,12 @@ struct RelaxSettings {
   /// Newton: a pile that is its own mirror image about x = 0 is solved in its symmetric
   /// displacements while it stays symmetric (world/mirror_symmetry.hpp).
   bool newtonMirror = true;
+  /// Newton: the local steps after a step that changed a few contacts (world/local_relax.hpp)
+  /// run in piles of at least this many mobile grains. Below it a whole-pile step costs little
+  /// more than they do: with them, L = 1000 took 3 iterations fewer in no less time, and pile 50
+  /// of an L = 100 Hertz run 5 iterations instead of 7 but 7.3 ms instead of 4.9 ms; L = 3000
+  /// took 6 fewer and 7-10 % less time (docs/performance.md).
+  long newtonLocalMinGrains = 300000;
 };
 
 }  // namespace granpile
