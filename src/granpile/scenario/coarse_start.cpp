@@ -138,7 +138,12 @@ std::vector<CoarsePileSolve> startFrom(RunPlan& plan, const CoarseCheck& onCheck
   solve.heldAtStart = relaxed.heldAtStart;
   solve.minimumVerified = relaxed.minimumVerified;
   solve.mirrorSymmetric = relaxed.mirrorSymmetric;
-  if (solve.converged) {
+  // A static state that is not a verified minimum (a saddle that no step along its negative
+  // curvature left) still shows where pile L's contacts are: pile L checks its own minimum.
+  const bool isStatic =
+      relaxed.converged() || (!relaxed.newtonResiduals.empty() &&
+                              relaxed.newtonResiduals.back() < coarse.settings.residual);
+  if (isStatic) {
     std::vector<Vec2> u(lattice.size());
     for (std::size_t i = 0; i < u.size(); ++i) {
       u[i] = sim.world().particles.position[i] - lattice[i];

@@ -1,8 +1,10 @@
 #include "granpile/world/supernodal_halves.hpp"
 
 #include <cholmod.h>
+#include <dlfcn.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cstddef>
 #include <new>
 #include <numeric>
@@ -24,6 +26,32 @@ void dsyrk_(  // NOLINT(readability-identifier-naming): the library's name
     std::size_t);
 void dpotrf_(  // NOLINT(readability-identifier-naming)
     const char* uplo, const int* n, double* a, const int* lda, int* info, std::size_t);
+}
+
+namespace granpile {
+namespace {
+
+// Set on a thread while its half's factorisation may be stopped: when it points to true.
+thread_local const std::atomic<bool>* stopFactorisation = nullptr;
+
+}  // namespace
+}  // namespace granpile
+
+// CHOLMOD cannot be told to stop a factorisation, but its supernodal loop returns at the first
+// diagonal block whose dpotrf reports a pivot that is not positive (with
+// quick_return_if_not_posdef). This definition, which the dynamic linker binds CHOLMOD's calls to,
+// reports one for a half whose twin has already failed: at L = 3000 the half that fails does so
+// after 0.16-1 s, and the other one would have run on for the whole 2.2 s of its factorisation.
+// Every other call goes to LAPACK's own dpotrf.
+extern "C" void dpotrf_(  // NOLINT(readability-identifier-naming)
+    const char* uplo, const int* n, double* a, const int* lda, int* info, std::size_t length) {
+  using Dpotrf = void(const char*, const int*, double*, const int*, int*, std::size_t);
+  static Dpotrf* const lapack = reinterpret_cast<Dpotrf*>(dlsym(RTLD_NEXT, "dpotrf_"));
+  if (granpile::stopFactorisation != nullptr && granpile::stopFactorisation->load()) {
+    *info = 1;
+    return;
+  }
+  lapack(uplo, n, a, lda, info, length);
 }
 
 namespace granpile {
@@ -241,11 +269,22 @@ void SupernodalHalves::analyse(const SparseMatrix& lower, std::span<const std::i
 // loops of its supernodal factorisation on 4 OpenMP threads, a number compiled into the library
 // (CHOLMOD_OMP_NUM_THREADS), which on two cores wait for each other (the L = 100 Hessian took
 // 4.8 ms instead of 2.3 ms, the L = 400 one 171 ms instead of 103 ms: docs/performance.md).
+//
+// H is positive definite only if both halves are, so a half that fails stops the other one
+// (dpotrf_ above), or, one after the other, the other one does not start: the factorisations
+// that succeed are the same whichever half failed first.
 bool SupernodalHalves::factorise(const SparseMatrix& lower) {
   std::vector<char> definite(halves_.size(), 0);
+  std::atomic<bool> failed = false;
   parallelTasks(
       static_cast<int>(halves_.size()),
-      [&](int h) { definite[h] = halves_[h]->factorise(lower) ? 1 : 0; },
+      [&](int h) {
+        if (failed) return;
+        stopFactorisation = &failed;
+        definite[h] = halves_[h]->factorise(lower) ? 1 : 0;
+        stopFactorisation = nullptr;
+        if (!definite[h]) failed = true;
+      },
       setUpBlas().concurrentCalls);
   if (std::find(definite.begin(), definite.end(), 0) != definite.end()) return false;
   if (separator_.empty()) return true;

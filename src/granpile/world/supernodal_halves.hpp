@@ -8,7 +8,8 @@
 /// two threads where there are two): its trailing block T_A is the Cholesky factor of
 /// H_SS - S_A, S_A = H_SA^T A^-1 H_AS. The dense Schur complement of the separator is then
 /// T_A T_A^T + T_B T_B^T - H_SS, and H is positive definite exactly when both halves and it are
-/// (Sylvester). The same work is done whatever the thread count, so the results are the same.
+/// (Sylvester): a half that fails stops the other one, whose work could no longer give a factor.
+/// The same work is done whatever the thread count, so the results are the same.
 /// Without sides, or below kSplitUnknowns, the matrix is one half with no separator.
 
 #include <Eigen/Core>

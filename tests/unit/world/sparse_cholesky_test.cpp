@@ -4,6 +4,7 @@
 
 #include "granpile/world/sparse_cholesky.hpp"
 
+#include <dlfcn.h>
 #include <gtest/gtest.h>
 #include <omp.h>
 
@@ -17,6 +18,9 @@
 
 #include "granpile/world/blas_setup.hpp"
 #include "granpile/world/supernodal_halves.hpp"
+
+extern "C" void dpotrf_(  // NOLINT(readability-identifier-naming): LAPACK's name
+    const char* uplo, const int* n, double* a, const int* lda, int* info, std::size_t);
 
 namespace granpile {
 namespace {
@@ -124,6 +128,36 @@ TEST(SparseCholesky, SplitInTwoHalvesSolvesAlikeOnOneAndTwoThreads) {
   EXPECT_EQ(halves.separatorSize(), m);
   halves.analyse(definite, {});
   EXPECT_EQ(halves.separatorSize(), 0);
+}
+
+// A half that is not positive definite stops the other one (supernodal_halves.cpp: CHOLMOD's
+// calls to dpotrf reach granpile's own), whichever of the two it is and on one thread or two,
+// and the next factorisation gives the same bits as one that followed none.
+TEST(SparseCholesky, AHalfThatFailsStopsTheOtherAndLeavesNothingBehind) {
+  EXPECT_EQ(dlsym(RTLD_DEFAULT, "dpotrf_"), reinterpret_cast<void*>(&dpotrf_));
+  const int m = 200;
+  const Eigen::SparseMatrix<double> definite = gridLaplacian(m, 1e-3);
+  std::vector<std::int8_t> sides(static_cast<std::size_t>(m * m));
+  for (int i = 0; i < m * m; ++i) sides[i] = static_cast<std::int8_t>(i % m >= m / 2 ? 1 : 0);
+  const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(m * m, -1.0, 3.0);
+  SparseCholesky reference(CholeskyKind::Supernodal);
+  reference.analyse(definite, sides);
+  ASSERT_TRUE(reference.factorise(definite));
+  const Eigen::VectorXd expected = reference.solve(b);
+  const int saved = omp_get_max_threads();
+  for (const int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    for (const int column : {m / 4, 3 * m / 4}) {  // in the first half, in the second
+      Eigen::SparseMatrix<double> indefinite = definite;
+      indefinite.coeffRef(m / 2 * m + column, m / 2 * m + column) = -10.0;
+      SparseCholesky f(CholeskyKind::Supernodal);
+      f.analyse(definite, sides);
+      EXPECT_FALSE(f.factorise(indefinite)) << threads << " threads, column " << column;
+      ASSERT_TRUE(f.factorise(definite));
+      EXPECT_EQ(f.solve(b), expected) << threads << " threads, column " << column;
+    }
+  }
+  omp_set_num_threads(saved);
 }
 
 }  // namespace
