@@ -136,10 +136,11 @@ TEST(SparseCholesky, SplitInTwoHalvesSolvesAlikeOnOneAndTwoThreads) {
 TEST(SparseCholesky, AHalfThatFailsStopsTheOtherAndLeavesNothingBehind) {
   EXPECT_EQ(dlsym(RTLD_DEFAULT, "dpotrf_"), reinterpret_cast<void*>(&dpotrf_));
   const int m = 200;
+  const Eigen::Index n = Eigen::Index{m} * m;
   const Eigen::SparseMatrix<double> definite = gridLaplacian(m, 1e-3);
-  std::vector<std::int8_t> sides(static_cast<std::size_t>(m * m));
-  for (int i = 0; i < m * m; ++i) sides[i] = static_cast<std::int8_t>(i % m >= m / 2 ? 1 : 0);
-  const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(m * m, -1.0, 3.0);
+  std::vector<std::int8_t> sides(static_cast<std::size_t>(n));
+  for (Eigen::Index i = 0; i < n; ++i) sides[i] = static_cast<std::int8_t>(i % m >= m / 2 ? 1 : 0);
+  const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(n, -1.0, 3.0);
   SparseCholesky reference(CholeskyKind::Supernodal);
   reference.analyse(definite, sides);
   ASSERT_TRUE(reference.factorise(definite));
@@ -149,7 +150,8 @@ TEST(SparseCholesky, AHalfThatFailsStopsTheOtherAndLeavesNothingBehind) {
     omp_set_num_threads(threads);
     for (const int column : {m / 4, 3 * m / 4}) {  // in the first half, in the second
       Eigen::SparseMatrix<double> indefinite = definite;
-      indefinite.coeffRef(m / 2 * m + column, m / 2 * m + column) = -10.0;
+      const Eigen::Index middle = Eigen::Index{m / 2} * m + column;  // a grid point mid-height
+      indefinite.coeffRef(middle, middle) = -10.0;
       SparseCholesky f(CholeskyKind::Supernodal);
       f.analyse(definite, sides);
       EXPECT_FALSE(f.factorise(indefinite)) << threads << " threads, column " << column;
