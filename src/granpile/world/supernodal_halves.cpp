@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <atomic>
 #include <cstddef>
+#include <cstdio>
+#include <cstdlib>
 #include <new>
 #include <numeric>
 #include <stdexcept>
@@ -40,13 +42,18 @@ thread_local const std::atomic<bool>* stopFactorisation = nullptr;
 // CHOLMOD cannot be told to stop a factorisation, but its supernodal loop returns at the first
 // diagonal block whose dpotrf reports a pivot that is not positive (with
 // quick_return_if_not_posdef). This definition, which the dynamic linker binds CHOLMOD's calls to,
-// reports one for a half whose twin has already failed: at L = 3000 the half that fails does so
-// after 0.16-1 s, and the other one would have run on for the whole 2.2 s of its factorisation.
-// Every other call goes to LAPACK's own dpotrf.
+// reports one for a half whose twin has already failed, which would otherwise run on to its end
+// (at L = 3000 a failing half stopped after 0.16-0.36 s of the 2.2 s a half takes in one trace;
+// docs/performance.md). Every other call goes to LAPACK's own dpotrf. (CHOLMOD passes no hidden
+// length for `uplo`; LAPACK reads only its first character.)
 extern "C" void dpotrf_(  // NOLINT(readability-identifier-naming)
     const char* uplo, const int* n, double* a, const int* lda, int* info, std::size_t length) {
   using Dpotrf = void(const char*, const int*, double*, const int*, int*, std::size_t);
   static Dpotrf* const lapack = reinterpret_cast<Dpotrf*>(dlsym(RTLD_NEXT, "dpotrf_"));
+  if (lapack == nullptr) {  // granpile links LAPACK: only a broken installation gets here
+    std::fputs("granpile: LAPACK's dpotrf_ is not loaded\n", stderr);
+    std::abort();
+  }
   if (granpile::stopFactorisation != nullptr && granpile::stopFactorisation->load()) {
     *info = 1;
     return;
