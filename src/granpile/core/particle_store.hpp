@@ -47,6 +47,23 @@ struct ParticleStore {
   /// The polygon shape of particle i (isPolygon(i) must hold).
   const ConvexPolygon& polygonOf(std::size_t i) const { return shapes[shapeIndex[i]]; }
 
+  /// Room for n particles: a store grown by doubling holds up to twice what it needs (at
+  /// L = 3000 about 70 MB more, for as long as the run).
+  void reserve(std::size_t n) {
+    position.reserve(n);
+    angle.reserve(n);
+    velocity.reserve(n);
+    angularVelocity.reserve(n);
+    force.reserve(n);
+    torque.reserve(n);
+    radius.reserve(n);
+    mass.reserve(n);
+    invMass.reserve(n);
+    inertia.reserve(n);
+    invInertia.reserve(n);
+    shapeIndex.reserve(n);
+    layer.reserve(n);
+  }
   /// Appends a disk at rest; `fixed` makes it immobile.
   void add(Vec2 pos, double r, double m, bool fixed, std::int32_t layerIndex) {
     append(pos, 0.0, r, m, 0.5 * m * r * r, fixed, kDisk, layerIndex);

@@ -135,6 +135,7 @@ ParticleStore buildPile30(const Pile30Spec& spec) {
   const double first = firstLayerHeight(spec, shape);
 
   ParticleStore p;
+  p.reserve(static_cast<std::size_t>(pileParticleCount(spec.bottomCount)));
   if (shape) p.shapes.push_back(*shape);
   const auto add = [&](Vec2 at, bool fixed, int layer) {
     if (shape) {
