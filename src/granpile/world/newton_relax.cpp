@@ -320,11 +320,18 @@ RelaxResult Simulation::relaxByNewton(const CheckCallback& onCheck) {
   // five attempts after 12 changes each failed in the last iterations, 1.8 s apiece.
   long maxChangedForCg = kMaxChangedForCg;
   long changedForCg = 0;  // the count the last attempt was made after
+  // The pairs closed at this iteration's x, found once for both the CG test and the local steps
+  // (a pass over the pairs: about 70 ms at L = 3000); emptied where x moves.
+  std::vector<char> closedAtX;
+  const auto closedAt = [&]() -> const std::vector<char>& {
+    if (closedAtX.empty()) closedAtX = energy->pairsCloserThan(x, neighbors_.pairs(), 0.0);
+    return closedAtX;
+  };
   const auto fewContactsChanged = [&] {
     changedForCg = 0;
     if (patternFactorised != hPattern) return true;  // other pairs: no count
     const std::vector<char> before = energy->pairsCloserThan(xFactorised, neighbors_.pairs(), 0.0);
-    const std::vector<char> now = energy->pairsCloserThan(x, neighbors_.pairs(), 0.0);
+    const std::vector<char>& now = closedAt();
     long changed = 0;
     for (std::size_t k = 0; k < now.size(); ++k) changed += before[k] != now[k] ? 1 : 0;
     changedForCg = changed;
@@ -380,6 +387,7 @@ RelaxResult Simulation::relaxByNewton(const CheckCallback& onCheck) {
     return result;
   };
   while (true) {
+    closedAtX.clear();  // x moved, or its pairs did
     const Eigen::VectorXd g = energy->gradient(x, neighbors_.pairs());
     const double residual = residualOf(g);
     result.newtonResiduals.push_back(residual);
@@ -511,8 +519,7 @@ RelaxResult Simulation::relaxByNewton(const CheckCallback& onCheck) {
     const bool mayGoLocal =
         !holding && residual < kLocalResidual && exact.dofs() >= 2 * settings_.newtonLocalMinGrains;
     const long buildBefore = neighbors_.builds();
-    const std::vector<char> closedBefore =
-        mayGoLocal ? energy->pairsCloserThan(x, neighbors_.pairs(), 0.0) : std::vector<char>{};
+    const std::vector<char> closedBefore = mayGoLocal ? closedAt() : std::vector<char>{};
     bool accepted = false;
     for (int halvings = 0; halvings <= kMaxHalvings && !accepted; ++halvings, t *= 0.5) {
       const Eigen::VectorXd trialX = x + t * d;
