@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <map>
 #include <numbers>
+#include <optional>
 #include <set>
 #include <span>
 #include <string>
@@ -20,6 +21,7 @@
 #include "granpile/neighbor/verlet_list.hpp"
 #include "granpile/scenario/run_scenario.hpp"
 #include "granpile/scenario/scenario_parser.hpp"
+#include "granpile/world/mirror_symmetry.hpp"
 #include "granpile/world/pile_energy.hpp"
 
 namespace granpile {
@@ -135,10 +137,11 @@ TEST(HessianPattern, HoldsEachGrainsAndEachCandidatePairsBlockOnceAtItsSlots) {
   }
 }
 
-// Above kMinParallelLoop pairs the energy, gradient and Hessian run over a Verlet list's blocks,
-// the even ones at once and then the odd ones (core/pair_blocks.hpp). On an L = 150 pile (33 000
-// pairs) they agree with the same pairs taken in order as one block (the list reversed, which is
-// not sorted by i) to round-off, and give the same bits on one thread and on two.
+// Above kMinParallelLoop pairs the energy and gradient run over a Verlet list's blocks, the even
+// ones at once and then the odd ones (core/pair_blocks.hpp), and the Hessian over parts of its
+// values. On an L = 150 pile (33 000 pairs) they agree with the same pairs taken in the reverse
+// order (not sorted by i: one block) to round-off, and give the same bits on one thread and on
+// two.
 TEST(PileEnergy, SumsOverBlocksAsInOrderAndAlikeOnOneAndTwoThreads) {
   const RunPlan plan = planPaperPile("hertz", {"pile.L=150"});
   const ParticleStore& p = plan.world.particles;
@@ -183,6 +186,47 @@ TEST(PileEnergy, SumsOverBlocksAsInOrderAndAlikeOnOneAndTwoThreads) {
                                                               blocked[0].hessian.nonZeros())),
             Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(blocked[1].hessian.valuePtr(),
                                                               blocked[1].hessian.nonZeros())));
+}
+
+// The Hessian and its mirror block are written by parts of their values, one per thread, each
+// entry summed over the pairs in the list's order: a pattern cut for two threads gives the bits of
+// one cut for one, on the L = 150 pile at a displacement that loads thousands of contacts.
+TEST(PileEnergy, WritesTheHessianAndItsMirrorBlockInTheListsOrderOnAnyNumberOfThreads) {
+  const RunPlan plan = planPaperPile("linear", {"pile.L=150"});
+  const ParticleStore& p = plan.world.particles;
+  VerletList list(plan.settings.skin);
+  list.build(p);
+  const std::optional<MirrorSymmetry> mirror = MirrorSymmetry::find(p, 0.0);
+  ASSERT_TRUE(mirror.has_value());
+  const MirrorBasis basis(*mirror, Parity::Symmetric);
+  const PileEnergy energy(p, plan.world.law, plan.world.gravity);
+  Eigen::VectorXd u(energy.dofs());
+  for (Eigen::Index k = 0; k < u.size(); k += 2) {
+    u[k] = -1e-3 * plan.pile.diameter * std::sin(0.37 * static_cast<double>(k));
+    u[k + 1] = -1e-3 * plan.pile.diameter * std::abs(std::cos(0.21 * static_cast<double>(k)));
+  }
+  const auto values = [](const HessianPattern& h) {
+    return Eigen::VectorXd(
+        Eigen::Map<const Eigen::VectorXd>(h.lower.valuePtr(), h.lower.nonZeros()));
+  };
+  std::vector<Eigen::VectorXd> whole, block;
+  const int saved = omp_get_max_threads();
+  for (const int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    HessianPattern h = energy.hessianPattern(list.pairs());
+    HessianPattern b = energy.hessianPattern(list.pairs(), basis);
+    EXPECT_EQ(h.partPairs.size(), static_cast<std::size_t>(threads));
+    EXPECT_EQ(b.partPairs.size(), static_cast<std::size_t>(threads));
+    energy.hessian(u, list.pairs(), h);
+    energy.hessian(u, list.pairs(), b);
+    whole.push_back(values(h));
+    block.push_back(values(b));
+  }
+  omp_set_num_threads(saved);
+  ASSERT_GT(whole[0].norm(), 0.0);
+  ASSERT_GT(block[0].norm(), 0.0);
+  EXPECT_EQ(whole[0], whole[1]);
+  EXPECT_EQ(block[0], block[1]);
 }
 
 std::set<std::pair<std::uint32_t, std::uint32_t>> contactSet(const RunOutcome& o) {

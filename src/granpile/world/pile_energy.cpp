@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <stdexcept>
 #include <type_traits>
@@ -71,48 +72,56 @@ void PileEnergy::place(const Eigen::VectorXd& u, ParticleStore& p) const {
 }
 
 template <class Fn, class OnGap>
-void PileEnergy::forEachPair(const Eigen::VectorXd& u, std::span<const IndexPair> pairs,
-                             const HeldPairs& held, const PairBlocks& blocks, Fn&& fn,
-                             OnGap&& onGap) const {
+void PileEnergy::visitPairs(const Eigen::VectorXd& u, std::span<const IndexPair> pairs,
+                            const HeldPairs& held, std::size_t first, std::size_t end,
+                            std::size_t block, Fn&& fn, OnGap&& onGap) const {
   std::visit(
       [&](const auto& l) {
         if constexpr (!std::is_same_v<std::decay_t<decltype(l)>, AreaLaw>) {
-          const auto visitBlock = [&](std::size_t block) {
-            for (std::size_t k = blocks.start[block]; k < blocks.start[block + 1]; ++k) {
-              const IndexPair pair = pairs[k];
-              // delta = R - |d| = -(|X_ij|^2 - R^2 + 2 X_ij.u_ij + u_ij^2)/(R + |d|): the first
-              // term is a constant of the pair (its round-off is the same at every call), the
-              // rest are small numbers with all their digits.
-              const Vec2 lattice = reference_[pair.j] - reference_[pair.i];
-              const Vec2 du = displacement(u, pair.j) - displacement(u, pair.i);
-              const Vec2 d = lattice + du;
-              const double dist = length(d);
-              const double reach = radius_[pair.i] + radius_[pair.j];
-              const double delta = -((dot(lattice, lattice) - reach * reach) +
-                                     (2.0 * dot(lattice, du) + dot(du, du))) /
-                                   (reach + dist);
-              if (delta > 0.0) {
-                const NormalForce f = l.evaluate(delta, 0.0);
-                fn(block, k, (1.0 / dist) * d, dist, f.magnitude, l.elasticStiffness(delta),
-                   f.energy);
-              } else if (!held.held.empty() && held.held[k] != 0) {
-                const double kh = held.stiffness;
-                fn(block, k, (1.0 / dist) * d, dist, kh * delta, kh, 0.5 * kh * delta * delta);
-              } else {
-                onGap(k, delta);
-              }
+          for (std::size_t k = first; k < end; ++k) {
+            const IndexPair pair = pairs[k];
+            // delta = R - |d| = -(|X_ij|^2 - R^2 + 2 X_ij.u_ij + u_ij^2)/(R + |d|): the first
+            // term is a constant of the pair (its round-off is the same at every call), the
+            // rest are small numbers with all their digits.
+            const Vec2 lattice = reference_[pair.j] - reference_[pair.i];
+            const Vec2 du = displacement(u, pair.j) - displacement(u, pair.i);
+            const Vec2 d = lattice + du;
+            const double dist = length(d);
+            const double reach = radius_[pair.i] + radius_[pair.j];
+            const double delta = -((dot(lattice, lattice) - reach * reach) +
+                                   (2.0 * dot(lattice, du) + dot(du, du))) /
+                                 (reach + dist);
+            if (delta > 0.0) {
+              const NormalForce f = l.evaluate(delta, 0.0);
+              fn(block, k, (1.0 / dist) * d, dist, f.magnitude, l.elasticStiffness(delta),
+                 f.energy);
+            } else if (!held.held.empty() && held.held[k] != 0) {
+              const double kh = held.stiffness;
+              fn(block, k, (1.0 / dist) * d, dist, kh * delta, kh, 0.5 * kh * delta * delta);
+            } else {
+              onGap(k, delta);
             }
-          };
-          // The even blocks at once, then the odd ones: their pairs share no grain.
-          for (std::size_t parity = 0; parity < 2; ++parity) {
-            parallelFor(
-                static_cast<std::ptrdiff_t>((blocks.count() + 1 - parity) / 2),
-                [&](std::ptrdiff_t b) { visitBlock(2 * static_cast<std::size_t>(b) + parity); },
-                static_cast<std::ptrdiff_t>(pairs.size()));
           }
         }
       },
       law_);
+}
+
+template <class Fn, class OnGap>
+void PileEnergy::forEachPair(const Eigen::VectorXd& u, std::span<const IndexPair> pairs,
+                             const HeldPairs& held, const PairBlocks& blocks, Fn&& fn,
+                             OnGap&& onGap) const {
+  // The even blocks at once, then the odd ones: their pairs share no grain.
+  for (std::size_t parity = 0; parity < 2; ++parity) {
+    parallelFor(
+        static_cast<std::ptrdiff_t>((blocks.count() + 1 - parity) / 2),
+        [&](std::ptrdiff_t b) {
+          const std::size_t block = 2 * static_cast<std::size_t>(b) + parity;
+          visitPairs(u, pairs, held, blocks.start[block], blocks.start[block + 1], block, fn,
+                     onGap);
+        },
+        static_cast<std::ptrdiff_t>(pairs.size()));
+  }
 }
 
 PairBlocks PileEnergy::blocksOf(std::span<const IndexPair> pairs) const {
@@ -210,6 +219,7 @@ HessianPattern PileEnergy::hessianPattern(std::span<const IndexPair> pairs) cons
   }
   outer[dofs()] = entry;
   std::fill(h.lower.valuePtr(), h.lower.valuePtr() + entry, 0.0);
+  cutIntoParts(pairs, h);
   return h;
 }
 
@@ -297,6 +307,54 @@ void PileEnergy::placeBlocks(std::span<const IndexPair> pairs, const MirrorBasis
     slot = static_cast<int>(found - inner);
     factor = f;
   });
+  cutIntoParts(pairs, h);
+}
+
+// One part per thread, of about equal numbers of entries, and none below kMinParallelLoop
+// entries. The pairs that write to a part are then a short range of a Verlet list (sorted by
+// i, in a pile numbered layer by layer, whose columns follow the grains): at L = 1500 the two
+// ranges overlap by 0.6 % of the list. A list in another order, whose ranges would add up
+// to more than twice its length, gets one part.
+void PileEnergy::cutIntoParts(std::span<const IndexPair> pairs, HessianPattern& h) const {
+  const auto entries = static_cast<long>(h.lower.nonZeros());
+  const auto parts = static_cast<std::size_t>(
+      std::clamp<long>(entries / kMinParallelLoop, 1, omp_get_max_threads()));
+  h.partStart.resize(parts + 1);
+  for (std::size_t p = 0; p <= parts; ++p) {
+    h.partStart[p] = static_cast<int>(entries * static_cast<long>(p) / static_cast<long>(parts));
+  }
+  const auto partOf = [&](int slot) {
+    return static_cast<std::size_t>(std::upper_bound(h.partStart.begin(), h.partStart.end(), slot) -
+                                    h.partStart.begin() - 1);
+  };
+  h.partPairs.assign(parts, {pairs.size(), 0});
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    int lowest = std::numeric_limits<int>::max(), highest = -1;
+    const auto note = [&](int slot) {
+      if (slot < 0) return;
+      lowest = std::min(lowest, slot);
+      highest = std::max(highest, slot);
+    };
+    for (const long unknown : {unknown_[pairs[k].i], unknown_[pairs[k].j]}) {
+      if (unknown < 0) continue;
+      for (const int slot : h.selfSlot[static_cast<std::size_t>(unknown / 2)]) note(slot);
+    }
+    for (const int slot : h.pairSlot[k]) note(slot);
+    if (highest < 0) continue;
+    for (std::size_t p = partOf(lowest); p <= partOf(highest); ++p) {
+      h.partPairs[p][0] = std::min(h.partPairs[p][0], k);
+      h.partPairs[p][1] = k + 1;
+    }
+  }
+  std::size_t visited = 0;
+  for (std::array<std::size_t, 2>& range : h.partPairs) {
+    if (range[0] >= range[1]) range = {0, 0};
+    visited += range[1] - range[0];
+  }
+  if (visited > 2 * pairs.size()) {
+    h.partStart = {0, static_cast<int>(entries)};
+    h.partPairs = {{0, pairs.size()}};
+  }
 }
 
 void PileEnergy::hessian(const Eigen::VectorXd& u, std::span<const IndexPair> pairs,
@@ -305,43 +363,47 @@ void PileEnergy::hessian(const Eigen::VectorXd& u, std::span<const IndexPair> pa
     throw std::logic_error("PileEnergy::hessian: the pattern was built for other pairs");
   }
   double* value = h.lower.valuePtr();
-  std::fill(value, value + h.lower.nonZeros(), 0.0);
   const bool block = h.isMirrorBlock();  // factors, and slots -1
-  const auto add = [&](int slot, std::int8_t factor, double v) {
-    if (!block) {
-      value[slot] += v;
-    } else if (slot >= 0) {
-      value[slot] += static_cast<double>(factor) * v;
-    }
-  };
-  const auto addSelf = [&](long unknown, double xx, double zx, double zz) {
-    if (unknown < 0) return;
-    const auto g = static_cast<std::size_t>(unknown / 2);
-    const std::array<int, 3>& s = h.selfSlot[g];
-    const std::array<std::int8_t, 3> f = block ? h.selfFactor[g] : std::array<std::int8_t, 3>{};
-    add(s[0], f[0], xx);
-    add(s[1], f[1], zx);
-    add(s[2], f[2], zz);
-  };
-  // A pair and its image add to the same entries of a block, from blocks of pairs that may run
-  // at once: a block is summed as one block of pairs, on one thread.
-  const PairBlocks blocks =
-      block ? PairBlocks{{0, static_cast<std::uint32_t>(pairs.size())}, reference_.size()}
-            : blocksOf(pairs);
-  forEachContact(
-      u, pairs, held, blocks,
-      [&](std::size_t, std::size_t k, Vec2 n, double dist, double f, double stiffness, double) {
-        const auto [xx, xz, zz] = contactBlock(n, dist, f, stiffness);
-        addSelf(unknown_[pairs[k].i], xx, xz, zz);
-        addSelf(unknown_[pairs[k].j], xx, xz, zz);
-        const std::array<int, 4>& s = h.pairSlot[k];
-        if (!block && s[0] < 0) return;
-        const std::array<std::int8_t, 4> w = block ? h.pairFactor[k] : std::array<std::int8_t, 4>{};
-        add(s[0], w[0], -xx);
-        add(s[1], w[1], -xz);
-        add(s[2], w[2], -xz);
-        add(s[3], w[3], -zz);
-      });
+  parallelFor(
+      static_cast<std::ptrdiff_t>(h.partPairs.size()),
+      [&](std::ptrdiff_t part) {
+        const int first = h.partStart[static_cast<std::size_t>(part)];
+        const int end = h.partStart[static_cast<std::size_t>(part) + 1];
+        std::fill(value + first, value + end, 0.0);
+        // Entries of other parts, and slots -1 (no place in a block), are not this part's.
+        const auto add = [&](int slot, std::int8_t factor, double v) {
+          if (slot >= first && slot < end)
+            value[slot] += block ? static_cast<double>(factor) * v : v;
+        };
+        const auto addSelf = [&](long unknown, double xx, double zx, double zz) {
+          if (unknown < 0) return;
+          const auto g = static_cast<std::size_t>(unknown / 2);
+          const std::array<int, 3>& s = h.selfSlot[g];
+          const std::array<std::int8_t, 3> f =
+              block ? h.selfFactor[g] : std::array<std::int8_t, 3>{};
+          add(s[0], f[0], xx);
+          add(s[1], f[1], zx);
+          add(s[2], f[2], zz);
+        };
+        const std::array<std::size_t, 2> range = h.partPairs[static_cast<std::size_t>(part)];
+        visitPairs(
+            u, pairs, held, range[0], range[1], 0,
+            [&](std::size_t, std::size_t k, Vec2 n, double dist, double f, double stiffness,
+                double) {
+              const auto [xx, xz, zz] = contactBlock(n, dist, f, stiffness);
+              addSelf(unknown_[pairs[k].i], xx, xz, zz);
+              addSelf(unknown_[pairs[k].j], xx, xz, zz);
+              const std::array<int, 4>& s = h.pairSlot[k];
+              const std::array<std::int8_t, 4> w =
+                  block ? h.pairFactor[k] : std::array<std::int8_t, 4>{};
+              add(s[0], w[0], -xx);
+              add(s[1], w[1], -xz);
+              add(s[2], w[2], -xz);
+              add(s[3], w[3], -zz);
+            },
+            [](std::size_t, double) {});
+      },
+      static_cast<std::ptrdiff_t>(h.lower.nonZeros()));
 }
 
 Eigen::SparseMatrix<double> PileEnergy::localHessian(const Eigen::VectorXd& u,

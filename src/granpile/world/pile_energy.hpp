@@ -22,6 +22,7 @@
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <span>
 #include <utility>
@@ -54,6 +55,8 @@ struct HessianPattern {
     selfSlot = std::move(other.selfSlot);
     pairFactor = std::move(other.pairFactor);
     selfFactor = std::move(other.selfFactor);
+    partStart = std::move(other.partStart);
+    partPairs = std::move(other.partPairs);
     return *this;
   }
 
@@ -65,6 +68,11 @@ struct HessianPattern {
   /// diagonal are one coordinate), a slot -1 where its entry lands nowhere. Empty for H itself.
   std::vector<std::array<std::int8_t, 4>> pairFactor;
   std::vector<std::array<std::int8_t, 3>> selfFactor;
+  /// The values cut into parts that threads write at once (PileEnergy::hessian): part p holds
+  /// the entries [partStart[p], partStart[p + 1]), and the pairs [partPairs[p][0],
+  /// partPairs[p][1]) of the list hold every pair that writes there, in the list's order.
+  std::vector<int> partStart;
+  std::vector<std::array<std::size_t, 2>> partPairs;
   /// Whether this is a mirror block's storage (every mobile grain has its factors; a block
   /// without candidate pairs has no pair factors).
   bool isMirrorBlock() const { return !selfFactor.empty(); }
@@ -113,8 +121,10 @@ class PileEnergy {
   void placeBlocks(std::span<const IndexPair> pairs, const MirrorBasis& basis,
                    HessianPattern& h) const;
   /// Writes the exact Hessian of Pi, N/m, or its mirror block, into `h`, built by hessianPattern
-  /// for these `pairs` (with `held`: of Pi plus the held pairs' springs). A block is summed on
-  /// one thread: a pair and its image add to the same entries.
+  /// for these `pairs` (with `held`: of Pi plus the held pairs' springs). Each entry is summed
+  /// over the pairs in the list's order, by the one thread that holds its part of the values:
+  /// the same bits on any number of threads (a pair and its mirror image add to the same
+  /// entries, so the pair blocks of the energy and the gradient do not apply).
   void hessian(const Eigen::VectorXd& u, std::span<const IndexPair> pairs, HessianPattern& h,
                const HeldPairs& held = {}) const;
   /// The lower triangle of H's principal block on the unknowns of the particles i with
@@ -143,6 +153,13 @@ class PileEnergy {
                       const HeldPairs& held, const PairBlocks& blocks, Fn&& fn) const {
     forEachPair(u, pairs, held, blocks, fn, [](std::size_t, double) {});
   }
+  // fn(block, k, ...) and onGap(k, delta) for the pairs [first, end) of the list, in order.
+  template <class Fn, class OnGap>
+  void visitPairs(const Eigen::VectorXd& u, std::span<const IndexPair> pairs, const HeldPairs& held,
+                  std::size_t first, std::size_t end, std::size_t block, Fn&& fn,
+                  OnGap&& onGap) const;
+  // Cuts h's values into parts for hessian(), once its slots are set.
+  void cutIntoParts(std::span<const IndexPair> pairs, HessianPattern& h) const;
   // fn(isPair, grain or pair index, m, (row, column)) for the m-th whole-H lower entry of each
   // mobile grain's own block and of each pair block between two mobile grains.
   template <class Fn>
