@@ -190,9 +190,10 @@ TEST(PileEnergy, SumsOverBlocksAsInOrderAndAlikeOnOneAndTwoThreads) {
 
 // The Hessian and its mirror block are written by parts of their values, one per thread, each
 // entry summed over the pairs in the list's order: a pattern cut for two threads gives the bits of
-// one cut for one, on the L = 150 pile at a displacement that loads thousands of contacts.
+// one cut for one, on the L = 400 pile (whose mirror block is large enough for two parts) at a
+// displacement that loads thousands of contacts.
 TEST(PileEnergy, WritesTheHessianAndItsMirrorBlockInTheListsOrderOnAnyNumberOfThreads) {
-  const RunPlan plan = planPaperPile("linear", {"pile.L=150"});
+  const RunPlan plan = planPaperPile("linear", {"pile.L=400"});
   const ParticleStore& p = plan.world.particles;
   VerletList list(plan.settings.skin);
   list.build(p);

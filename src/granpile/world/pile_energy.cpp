@@ -25,6 +25,10 @@ std::array<double, 3> contactBlock(Vec2 n, double dist, double f, double stiffne
           stiffness * n.z * n.z - geometric * (1.0 - n.z * n.z)};
 }
 
+// A part of the Hessian's values holds at least this many entries: below it, at L = 100, a
+// second thread cost more than it saved (docs/performance.md).
+constexpr long kMinHessianPart = 65536;
+
 }  // namespace
 
 PileEnergy::PileEnergy(const ParticleStore& particles, const ContactLaw& law, double gravity)
@@ -310,7 +314,7 @@ void PileEnergy::placeBlocks(std::span<const IndexPair> pairs, const MirrorBasis
   cutIntoParts(pairs, h);
 }
 
-// One part per thread, of about equal numbers of entries, and none below kMinParallelLoop
+// One part per thread, of about equal numbers of entries, and none below kMinHessianPart
 // entries. The pairs that write to a part are then a short range of a Verlet list (sorted by
 // i, in a pile numbered layer by layer, whose columns follow the grains): at L = 1500 the two
 // ranges overlap by 0.6 % of the list. A list in another order, whose ranges would add up
@@ -318,7 +322,15 @@ void PileEnergy::placeBlocks(std::span<const IndexPair> pairs, const MirrorBasis
 void PileEnergy::cutIntoParts(std::span<const IndexPair> pairs, HessianPattern& h) const {
   const auto entries = static_cast<long>(h.lower.nonZeros());
   const auto parts = static_cast<std::size_t>(
-      std::clamp<long>(entries / kMinParallelLoop, 1, omp_get_max_threads()));
+      std::clamp<long>(entries / kMinHessianPart, 1, omp_get_max_threads()));
+  const auto onePart = [&] {
+    h.partStart = {0, static_cast<int>(entries)};
+    h.partPairs = {{0, pairs.size()}};
+  };
+  if (parts == 1) {
+    onePart();
+    return;
+  }
   h.partStart.resize(parts + 1);
   for (std::size_t p = 0; p <= parts; ++p) {
     h.partStart[p] = static_cast<int>(entries * static_cast<long>(p) / static_cast<long>(parts));
@@ -351,10 +363,7 @@ void PileEnergy::cutIntoParts(std::span<const IndexPair> pairs, HessianPattern& 
     if (range[0] >= range[1]) range = {0, 0};
     visited += range[1] - range[0];
   }
-  if (visited > 2 * pairs.size()) {
-    h.partStart = {0, static_cast<int>(entries)};
-    h.partPairs = {{0, pairs.size()}};
-  }
+  if (visited > 2 * pairs.size()) onePart();
 }
 
 void PileEnergy::hessian(const Eigen::VectorXd& u, std::span<const IndexPair> pairs,
@@ -363,47 +372,58 @@ void PileEnergy::hessian(const Eigen::VectorXd& u, std::span<const IndexPair> pa
     throw std::logic_error("PileEnergy::hessian: the pattern was built for other pairs");
   }
   double* value = h.lower.valuePtr();
-  const bool block = h.isMirrorBlock();  // factors, and slots -1
-  parallelFor(
-      static_cast<std::ptrdiff_t>(h.partPairs.size()),
-      [&](std::ptrdiff_t part) {
-        const int first = h.partStart[static_cast<std::size_t>(part)];
-        const int end = h.partStart[static_cast<std::size_t>(part) + 1];
-        std::fill(value + first, value + end, 0.0);
-        // Entries of other parts, and slots -1 (no place in a block), are not this part's.
-        const auto add = [&](int slot, std::int8_t factor, double v) {
-          if (slot >= first && slot < end)
-            value[slot] += block ? static_cast<double>(factor) * v : v;
-        };
-        const auto addSelf = [&](long unknown, double xx, double zx, double zz) {
-          if (unknown < 0) return;
-          const auto g = static_cast<std::size_t>(unknown / 2);
-          const std::array<int, 3>& s = h.selfSlot[g];
-          const std::array<std::int8_t, 3> f =
-              block ? h.selfFactor[g] : std::array<std::int8_t, 3>{};
-          add(s[0], f[0], xx);
-          add(s[1], f[1], zx);
-          add(s[2], f[2], zz);
-        };
-        const std::array<std::size_t, 2> range = h.partPairs[static_cast<std::size_t>(part)];
-        visitPairs(
-            u, pairs, held, range[0], range[1], 0,
-            [&](std::size_t, std::size_t k, Vec2 n, double dist, double f, double stiffness,
-                double) {
-              const auto [xx, xz, zz] = contactBlock(n, dist, f, stiffness);
-              addSelf(unknown_[pairs[k].i], xx, xz, zz);
-              addSelf(unknown_[pairs[k].j], xx, xz, zz);
-              const std::array<int, 4>& s = h.pairSlot[k];
-              const std::array<std::int8_t, 4> w =
-                  block ? h.pairFactor[k] : std::array<std::int8_t, 4>{};
-              add(s[0], w[0], -xx);
-              add(s[1], w[1], -xz);
-              add(s[2], w[2], -xz);
-              add(s[3], w[3], -zz);
-            },
-            [](std::size_t, double) {});
-      },
-      static_cast<std::ptrdiff_t>(h.lower.nonZeros()));
+  // A mirror block has factors, and slots -1; the loop is compiled for each kind.
+  const auto write = [&](auto mirrorBlock) {
+    constexpr bool block = decltype(mirrorBlock)::value;
+    parallelFor(
+        static_cast<std::ptrdiff_t>(h.partPairs.size()),
+        [&](std::ptrdiff_t part) {
+          const int first = h.partStart[static_cast<std::size_t>(part)];
+          const int end = h.partStart[static_cast<std::size_t>(part) + 1];
+          std::fill(value + first, value + end, 0.0);
+          // Entries of other parts, and slots -1 (no place in a block), are not this part's: one
+          // unsigned comparison tells both.
+          double* const own = value + first;
+          const auto size = static_cast<unsigned>(end - first);
+          const auto add = [&](int slot, std::int8_t factor, double v) {
+            const auto at = static_cast<unsigned>(slot - first);
+            if (at < size) own[at] += block ? static_cast<double>(factor) * v : v;
+          };
+          const auto addSelf = [&](long unknown, double xx, double zx, double zz) {
+            if (unknown < 0) return;
+            const auto g = static_cast<std::size_t>(unknown / 2);
+            const std::array<int, 3>& s = h.selfSlot[g];
+            const std::array<std::int8_t, 3> f =
+                block ? h.selfFactor[g] : std::array<std::int8_t, 3>{};
+            add(s[0], f[0], xx);
+            add(s[1], f[1], zx);
+            add(s[2], f[2], zz);
+          };
+          const std::array<std::size_t, 2> range = h.partPairs[static_cast<std::size_t>(part)];
+          visitPairs(
+              u, pairs, held, range[0], range[1], 0,
+              [&](std::size_t, std::size_t k, Vec2 n, double dist, double f, double stiffness,
+                  double) {
+                const auto [xx, xz, zz] = contactBlock(n, dist, f, stiffness);
+                addSelf(unknown_[pairs[k].i], xx, xz, zz);
+                addSelf(unknown_[pairs[k].j], xx, xz, zz);
+                const std::array<int, 4>& s = h.pairSlot[k];
+                const std::array<std::int8_t, 4> w =
+                    block ? h.pairFactor[k] : std::array<std::int8_t, 4>{};
+                add(s[0], w[0], -xx);
+                add(s[1], w[1], -xz);
+                add(s[2], w[2], -xz);
+                add(s[3], w[3], -zz);
+              },
+              [](std::size_t, double) {});
+        },
+        static_cast<std::ptrdiff_t>(h.lower.nonZeros()));
+  };
+  if (h.isMirrorBlock()) {
+    write(std::true_type{});
+  } else {
+    write(std::false_type{});
+  }
 }
 
 Eigen::SparseMatrix<double> PileEnergy::localHessian(const Eigen::VectorXd& u,
