@@ -138,10 +138,10 @@ TEST(HessianPattern, HoldsEachGrainsAndEachCandidatePairsBlockOnceAtItsSlots) {
 }
 
 // Above kMinParallelLoop pairs the energy and gradient run over a Verlet list's blocks, the even
-// ones at once and then the odd ones (core/pair_blocks.hpp), and the Hessian over parts of its
-// values. On an L = 150 pile (33 000 pairs) they agree with the same pairs taken in the reverse
-// order (not sorted by i: one block) to round-off, and give the same bits on one thread and on
-// two.
+// ones at once and then the odd ones (core/pair_blocks.hpp). On an L = 150 pile (3 825 grains,
+// about 11 000 pairs) they and the Hessian (one part of its values at this size; the test below
+// takes two) agree with the same pairs taken in the reverse order (not sorted by i: one block)
+// to round-off, and give the same bits on one thread and on two.
 TEST(PileEnergy, SumsOverBlocksAsInOrderAndAlikeOnOneAndTwoThreads) {
   const RunPlan plan = planPaperPile("hertz", {"pile.L=150"});
   const ParticleStore& p = plan.world.particles;
