@@ -327,6 +327,31 @@ TEST_P(NewtonLaw, StepsNearChangedContactsReachTheSameStaticState) {
   EXPECT_LT(largest, 1e-15);  // m, against overlaps of about 1e-7 m
 }
 
+// The directions from single-precision factors refined by conjugate gradients
+// (RelaxSettings::newtonSingleMinUnknowns, for large piles only) switched on for an L = 100 pile
+// from the lattice: the same static state as with CHOLMOD's double-precision factors, a minimum
+// checked in double precision.
+TEST_P(NewtonLaw, SinglePrecisionFactorsReachTheSameStaticState) {
+  const std::vector<std::string> options{"pile.L=100", "relax.residual=1e-12",
+                                         "relax.method=\"newton\"", "relax.coarse_start=false",
+                                         "relax.factorisation=\"supernodal\""};
+  const RunOutcome plain = relaxPaperPile(GetParam(), options);
+  RunPlan plan = planPaperPile(GetParam(), options);
+  plan.settings.newtonSingleMinUnknowns = 0;
+  const RunOutcome single = runPlan(plan);
+  ASSERT_TRUE(plain.relax.converged()) << plain.relax.reason;
+  ASSERT_TRUE(single.relax.converged()) << single.relax.reason;
+  EXPECT_GT(single.relax.cgIterations, plain.relax.cgIterations);  // the refinements
+  EXPECT_TRUE(single.relax.minimumVerified);
+  EXPECT_LT(single.relax.last.maxResidual, 1e-12);
+  EXPECT_EQ(contactSet(plain), contactSet(single));
+  double largest = 0.0;
+  for (std::size_t i = 0; i < plain.particles.size(); ++i) {
+    largest = std::max(largest, length(plain.particles.position[i] - single.particles.position[i]));
+  }
+  EXPECT_LT(largest, 1e-15);  // m, against overlaps of about 1e-7 m
+}
+
 INSTANTIATE_TEST_SUITE_P(Laws, NewtonLaw, testing::Values("linear", "hertz"));
 
 // A disk (index 3) balanced on top of a fixed one (index 0), with two more fixed disks at

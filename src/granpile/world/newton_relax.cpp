@@ -58,6 +58,7 @@ namespace {
 using SparseMatrix = Eigen::SparseMatrix<double>;
 
 constexpr int kMaxCgIterations = 6;                // beyond this, factorise H anew
+constexpr int kMaxRefinements = 20;                // on a single-precision factor
 constexpr double kCgResidual = 1e-2;               // conjugate gradients are tried below this,
 constexpr long kMaxChangedForCg = 12;              // after at most this many contact changes
 constexpr double kShiftGrow = 4.0;                 // mu while H + mu M is not positive definite
@@ -101,29 +102,73 @@ class EarlierFactorisation {
   const SparseCholesky* f_ = nullptr;
 };
 
+// (H + mu M) x = b by conjugate gradients preconditioned by a factorisation `f` of it, to a
+// relative residual `tolerance` in at most `maxIterations`: for a single-precision factor, whose
+// own solve is exact only to its rounding. A direction of non-positive curvature shows that
+// H + mu M is not positive definite after all (`indefinite`).
+struct Refined {
+  Eigen::VectorXd x;
+  int iterations = 0;
+  bool converged = false;
+  bool indefinite = false;
+};
+Refined refine(const SparseMatrix& h, const Eigen::VectorXd& shift, const SparseCholesky& f,
+               const Eigen::VectorXd& b, double tolerance, int maxIterations) {
+  Refined out;
+  out.x = Eigen::VectorXd::Zero(b.size());
+  Eigen::VectorXd r = b;
+  Eigen::VectorXd z = f.solve(r);
+  Eigen::VectorXd p = z;
+  double rz = r.dot(z);
+  const double target = tolerance * b.norm();
+  while (out.iterations < maxIterations) {
+    ++out.iterations;
+    const Eigen::VectorXd q = h.selfadjointView<Eigen::Lower>() * p + shift.cwiseProduct(p);
+    const double curvature = p.dot(q);
+    if (!(curvature > 0.0)) {
+      out.indefinite = true;
+      return out;
+    }
+    const double alpha = rz / curvature;
+    out.x += alpha * p;
+    r -= alpha * q;
+    if (r.norm() <= target) {
+      out.converged = true;
+      return out;
+    }
+    z = f.solve(r);
+    const double rzNext = r.dot(z);
+    p = z + (rzNext / rz) * p;
+    rz = rzNext;
+  }
+  return out;
+}
+
 // Newton directions and the factorisations behind them; the fill-reducing ordering is computed
 // once per pattern (the Hessian's pattern changes only with the neighbour list).
 class DirectionSolver {
  public:
-  DirectionSolver(CholeskyKind kind, std::vector<std::int8_t> sides, FillOrdering ordering)
-      : f_(kind, ordering), sides_(std::move(sides)) {}
-  // True when `a` is positive definite.
-  bool factorise(const SparseMatrix& a, long patternId) {
+  DirectionSolver(CholeskyKind kind, std::vector<std::int8_t> sides, FillOrdering ordering,
+                  long singleMinUnknowns)
+      : f_(kind, ordering), sides_(std::move(sides)), singleMinUnknowns_(singleMinUnknowns) {}
+  // True when `a` is positive definite (with `single`, to single precision: SparseCholesky).
+  bool factorise(const SparseMatrix& a, long patternId, bool single = false) {
     if (patternId != pattern_) {
       f_.analyse(a, sides_);
       pattern_ = patternId;
     }
     ++factorisations_;
-    valid_ = f_.factorise(a);
+    valid_ = f_.factorise(a, single);
     return valid_;
   }
   // True when H + mu M is positive definite. It is formed in H's own storage (a copy held 270 MB
   // more at L = 3000), and H's diagonal is put back bit for bit after.
-  bool factoriseShifted(SparseMatrix& h, const Eigen::VectorXd& mass, double mu, long patternId) {
-    if (mu == 0.0) return factorise(h, patternId);
+  bool factoriseShifted(SparseMatrix& h, const Eigen::VectorXd& mass, double mu, long patternId,
+                        bool single = false) {
+    if (mu == 0.0) return factorise(h, patternId, single);
     const Eigen::VectorXd diagonal = h.diagonal();  // the pattern holds the whole diagonal
     h.diagonal() += mu * mass;
-    const bool definite = factorise(h, patternId);
+    const bool definite = factorise(h, patternId, single);
     h.diagonal() = diagonal;
     return definite;
   }
@@ -157,7 +202,8 @@ class DirectionSolver {
     const bool tryLower = skipLower_ == 0;
     double mu = !tryLower ? lastShift_ : lower < shiftScale ? 0.0 : lower;
     const double first = mu;
-    while (!factoriseShifted(h, mass, mu, patternId)) {
+    Eigen::VectorXd d;
+    while (!directionAt(h, mass, mu, patternId, g, tolerance, d)) {
       mu = mu == 0.0 ? shiftScale : mu * kShiftGrow;
     }
     if (!tryLower) {
@@ -169,7 +215,7 @@ class DirectionSolver {
       skipBackoff_ = 0;
     }
     lastShift_ = mu;
-    return -solve(g);
+    return d;
   }
   long factorisations() const { return factorisations_; }
   long cgIterations() const { return cgIterations_; }
@@ -177,8 +223,30 @@ class DirectionSolver {
   bool cgFailed() const { return cgFailed_; }
 
  private:
+  // d with (H + mu M) d = -g, and true, where H + mu M is positive definite: from its
+  // single-precision factor refined by conjugate gradients to `tolerance`, or where that factor
+  // does not reach it, from a double-precision one.
+  bool directionAt(SparseMatrix& h, const Eigen::VectorXd& mass, double mu, long patternId,
+                   const Eigen::VectorXd& g, double tolerance, Eigen::VectorXd& d) {
+    if (!factoriseShifted(h, mass, mu, patternId, h.rows() >= singleMinUnknowns_)) return false;
+    if (!f_.exact()) {
+      const Refined r = refine(h, mu * mass, f_, -g, tolerance, kMaxRefinements);
+      cgIterations_ += r.iterations;
+      if (r.indefinite) return false;
+      if (r.converged && r.x.dot(g) < 0.0) {
+        d = r.x;
+        return true;
+      }
+      if (!factoriseShifted(h, mass, mu, patternId)) return false;
+    }
+    d = -solve(g);
+    return true;
+  }
+
   SparseCholesky f_;
-  std::vector<std::int8_t> sides_;  // the factorisation's two halves (PileEnergy::sides)
+  std::vector<std::int8_t> sides_;
+  long singleMinUnknowns_;  // RelaxSettings::newtonSingleMinUnknowns  // the factorisation's two
+                            // halves (PileEnergy::sides)
   long pattern_ = -1;
   bool valid_ = false;
   long factorisations_ = 0;
@@ -241,7 +309,8 @@ RelaxResult Simulation::relaxByNewton(const CheckCallback& onCheck) {
                : FillOrdering::MinimumDegree;
   };
   auto solver = std::make_unique<DirectionSolver>(
-      settings_.cholesky, symmetric ? symmetric->sides() : exact.sides(), orderingOf(symmetric));
+      settings_.cholesky, symmetric ? symmetric->sides() : exact.sides(), orderingOf(symmetric),
+      settings_.newtonSingleMinUnknowns);
   long retiredFactorisations = 0;  // of the solvers before `solver`
   long retiredCgIterations = 0;
   const auto factorisations = [&] { return retiredFactorisations + solver->factorisations(); };
@@ -279,7 +348,8 @@ RelaxResult Simulation::relaxByNewton(const CheckCallback& onCheck) {
       retiredFactorisations += solver->factorisations();
       retiredCgIterations += solver->cgIterations();
       solver = std::make_unique<DirectionSolver>(settings_.cholesky, exact.sides(),
-                                                 orderingOf(symmetric));
+                                                 orderingOf(symmetric),
+                                                 settings_.newtonSingleMinUnknowns);
       hPattern = -1;  // the whole H from here on
       assemble(x, {});
     }

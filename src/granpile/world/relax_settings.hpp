@@ -55,6 +55,11 @@ struct RelaxSettings {
   /// of an L = 100 Hertz run 5 iterations instead of 7 but 7.3 ms instead of 4.9 ms; L = 3000
   /// took 6 fewer and 7-10 % less time (docs/performance.md).
   long newtonLocalMinGrains = 300000;
+  /// Newton with the supernodal kind: from this many unknowns in the factorised matrix, the
+  /// directions come from single-precision factors refined by conjugate gradients
+  /// (world/single_supernodal.hpp), which at L = 3000 take 0.55 of the time of CHOLMOD's
+  /// double-precision ones. The check of the minimum stays in double precision.
+  long newtonSingleMinUnknowns = 100000;
 };
 
 }  // namespace granpile

@@ -66,18 +66,23 @@ void SparseCholesky::analyse(const SparseMatrix& lower, std::span<const std::int
       factors_->f);
 }
 
-bool SparseCholesky::factorise(const SparseMatrix& lower) {
+bool SparseCholesky::factorise(const SparseMatrix& lower, bool single) {
   if (lower.rows() == 0) return false;
   return std::visit(
       [&](auto& f) {
         if constexpr (std::is_same_v<std::decay_t<decltype(f)>, SupernodalHalves>) {
-          return f.factorise(lower);
+          return f.factorise(lower, single);
         } else {
           f.factorize(lower);
           return f.info() == Eigen::Success && f.vectorD().minCoeff() > 0.0;
         }
       },
       factors_->f);
+}
+
+bool SparseCholesky::exact() const {
+  const auto* halves = std::get_if<SupernodalHalves>(&factors_->f);
+  return halves == nullptr || halves->exact();
 }
 
 Eigen::VectorXd SparseCholesky::solve(const Eigen::VectorXd& b) const {

@@ -33,10 +33,14 @@ class SparseCholesky {
   /// (supernodal_halves.hpp).
   void analyse(const Eigen::SparseMatrix<double>& lower, std::span<const std::int8_t> sides = {});
   /// Factorises `lower`, whose pattern was analysed; true when it is positive definite, and only
-  /// then is solve() defined.
-  bool factorise(const Eigen::SparseMatrix<double>& lower);
+  /// then is solve() defined. `single` allows a single-precision factor where the kind has one
+  /// (the supernodal kind on large matrices, supernodal_halves.hpp): see exact().
+  bool factorise(const Eigen::SparseMatrix<double>& lower, bool single = false);
   /// x with A x = b for the last positive definite A.
   Eigen::VectorXd solve(const Eigen::VectorXd& b) const;
+  /// Whether the last factor was in double precision. A single-precision one is positive
+  /// definite to that precision only, and its solve() is a preconditioner's.
+  bool exact() const;
 
  private:
   struct Factors;

@@ -19,6 +19,7 @@
 #include "granpile/world/blas_setup.hpp"
 #include "granpile/world/cholmod_view.hpp"
 #include "granpile/world/fill_ordering.hpp"
+#include "granpile/world/single_supernodal.hpp"
 
 // BLAS and LAPACK (Fortran interface: each character argument has a hidden length).
 extern "C" {
@@ -163,12 +164,27 @@ struct SupernodalHalves::Half {
   }
 
   // True when positive definite; then `trailing` holds the separator's block of the factor.
-  bool factorise(const SparseMatrix& lower) {
+  // Only one factor is held: CHOLMOD's values are freed for a single-precision one, and the
+  // single-precision one for CHOLMOD's.
+  bool factorise(const SparseMatrix& lower, bool inSingle) {
     for (std::size_t k = 0; k < values.size(); ++k) values[k] = lower.valuePtr()[source[k]];
-    cholmod_sparse a = lowerView(size(), columns.data(), rows.data(), values.data());
-    cholmod_factorize(&a, factor, &c);
-    if (c.status == CHOLMOD_NOT_POSDEF) return false;
-    check(c);
+    single = inSingle;
+    if (single) {
+      if (factor->xtype != CHOLMOD_PATTERN) {
+        cholmod_change_factor(CHOLMOD_PATTERN, 1, 1, 1, 1, factor, &c);
+        check(c);
+      }
+      if (!singleFactor.factorise(*factor, columns.data(), rows.data(), values.data(),
+                                  stopFactorisation)) {
+        return false;
+      }
+    } else {
+      singleFactor.release();
+      cholmod_sparse a = lowerView(size(), columns.data(), rows.data(), values.data());
+      cholmod_factorize(&a, factor, &c);
+      if (c.status == CHOLMOD_NOT_POSDEF) return false;
+      check(c);
+    }
     readTrailingBlock();
     // T T^T, lower triangle, by BLAS (Eigen's own product runs without AVX in this build).
     const int ns = size() - interior;
@@ -195,17 +211,28 @@ struct SupernodalHalves::Half {
       const int first = super[node], end = super[node + 1];
       if (end <= interior) continue;
       const int rowCount = pi[node + 1] - pi[node];
+      const float* block = single ? singleFactor.block(node) : nullptr;
       for (int column = std::max(first, interior); column < end; ++column) {
         const int offset = column - first;
         for (int r = offset; r < rowCount; ++r) {
+          const std::size_t place = static_cast<std::size_t>(offset) * rowCount + r;
           trailing(s[pi[node] + r] - interior, column - interior) =
-              x[px[node] + offset * rowCount + r];
+              single ? block[place] : x[px[node] + place];
         }
       }
     }
   }
 
   Eigen::VectorXd solve(int system, Eigen::VectorXd b) {
+    if (single) {
+      Eigen::VectorXf y = b.cast<float>();
+      if (system == CHOLMOD_L) {
+        singleFactor.solveLower(y.data());
+      } else {
+        singleFactor.solveUpper(y.data());
+      }
+      return y.cast<double>();
+    }
     cholmod_dense view = vectorView(b);
     cholmod_dense* x = cholmod_solve(system, factor, &view, &c);
     check(c);
@@ -217,6 +244,8 @@ struct SupernodalHalves::Half {
 
   cholmod_common c{};
   cholmod_factor* factor = nullptr;
+  bool single = false;  // the factor is singleFactor, not CHOLMOD's
+  SingleSupernodalFactor singleFactor;
   std::vector<int> global;  // local index -> the matrix's
   int interior = 0;
   std::vector<int> columns, rows;
@@ -280,7 +309,8 @@ void SupernodalHalves::analyse(const SparseMatrix& lower, std::span<const std::i
 // H is positive definite only if both halves are, so a half that fails stops the other one
 // (dpotrf_ above), or, one after the other, the other one does not start: the factorisations
 // that succeed are the same whichever half failed first.
-bool SupernodalHalves::factorise(const SparseMatrix& lower) {
+bool SupernodalHalves::factorise(const SparseMatrix& lower, bool single) {
+  single_ = single;
   std::vector<char> definite(halves_.size(), 0);
   std::atomic<bool> failed = false;
   parallelTasks(
@@ -288,7 +318,7 @@ bool SupernodalHalves::factorise(const SparseMatrix& lower) {
       [&](int h) {
         if (failed) return;
         stopFactorisation = &failed;
-        definite[h] = halves_[h]->factorise(lower) ? 1 : 0;
+        definite[h] = halves_[h]->factorise(lower, single_) ? 1 : 0;
         stopFactorisation = nullptr;
         if (!definite[h]) failed = true;
       },

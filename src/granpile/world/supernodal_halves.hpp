@@ -38,16 +38,21 @@ class SupernodalHalves {
   /// half's interior) and its factor's structure; `sides`
   /// holds 0 or 1 per unknown, or is empty.
   void analyse(const Eigen::SparseMatrix<double>& lower, std::span<const std::int8_t> sides);
-  /// Factorises `lower`, whose pattern was analysed; true when it is positive definite.
-  bool factorise(const Eigen::SparseMatrix<double>& lower);
+  /// Factorises `lower`, whose pattern was analysed; true when it is positive definite. With
+  /// `single` the halves' factors are in single precision (single_supernodal.hpp): then true
+  /// means positive definite to that precision, and solve() is a preconditioner's.
+  bool factorise(const Eigen::SparseMatrix<double>& lower, bool single = false);
   /// x with A x = b for the last positive definite A.
   Eigen::VectorXd solve(const Eigen::VectorXd& b) const;
+  /// Whether the last factor was in double precision.
+  bool exact() const { return !single_; }
   /// The separator's size (0: not split).
   Eigen::Index separatorSize() const { return static_cast<Eigen::Index>(separator_.size()); }
 
  private:
   struct Half;
   FillOrdering ordering_;
+  bool single_ = false;  // the last factorisation's precision
   std::vector<std::unique_ptr<Half>> halves_;
   std::vector<int> separator_;         // global indices, ascending: the Schur complement's order
   std::vector<int> separatorEntries_;  // H_SS's lower entries in `lower`'s values

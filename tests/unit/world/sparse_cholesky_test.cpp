@@ -1,6 +1,7 @@
 // Both factorisations behind Newton's directions solve a positive definite system as a dense
 // Cholesky does, and both call a matrix with one negative eigenvalue what it is. The supernodal
-// one runs the BLAS kernels this CPU supports, and they give a dense Cholesky's answer.
+// one runs the BLAS kernels this CPU supports, and they give a dense Cholesky's answer; in single
+// precision it solves to that precision's rounding.
 
 #include "granpile/world/sparse_cholesky.hpp"
 
@@ -160,6 +161,53 @@ TEST(SparseCholesky, AHalfThatFailsStopsTheOtherAndLeavesNothingBehind) {
     }
   }
   omp_set_num_threads(saved);
+}
+
+// The supernodal kind factorises in single precision where asked (single_supernodal.hpp), split
+// in halves or not: its solve is then a
+// preconditioner's, with a backward error of single precision's rounding and a forward error
+// within that times the matrix's condition number (here about 5e4), the same on one thread and
+// two; it still sees the negative eigenvalue, and the next double-precision factorisation is the
+// one it would have been.
+TEST(SparseCholesky, InSinglePrecisionSolvesToItsRoundingAndGivesWayToDouble) {
+  const int m = 350;  // 122 500 unknowns
+  const Eigen::Index n = Eigen::Index{m} * m;
+  const double lowest = 4.0 - 4.0 * std::cos(std::numbers::pi / (m + 1));
+  const Eigen::SparseMatrix<double> definite = gridLaplacian(m, 1e-3);
+  const Eigen::SparseMatrix<double> indefinite = gridLaplacian(m, -1.5 * lowest);
+  std::vector<std::int8_t> split(static_cast<std::size_t>(n));
+  for (Eigen::Index i = 0; i < n; ++i) split[i] = static_cast<std::int8_t>(i % m >= m / 2 ? 1 : 0);
+  const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(n, -1.0, 3.0);
+  const auto a = definite.selfadjointView<Eigen::Lower>();
+  for (const std::vector<std::int8_t>& sides : {split, std::vector<std::int8_t>{}}) {
+    SparseCholesky reference(CholeskyKind::Supernodal);
+    reference.analyse(definite, sides);
+    ASSERT_TRUE(reference.factorise(definite));
+    EXPECT_TRUE(reference.exact());
+    const Eigen::VectorXd expected = reference.solve(b);
+    std::vector<Eigen::VectorXd> solutions;
+    const int saved = omp_get_max_threads();
+    for (const int threads : {1, 2}) {
+      omp_set_num_threads(threads);
+      SparseCholesky f(CholeskyKind::Supernodal);
+      f.analyse(definite, sides);
+      ASSERT_TRUE(f.factorise(definite, true));
+      EXPECT_FALSE(f.exact());
+      solutions.push_back(f.solve(b));
+      const double error = (solutions.back() - expected).norm() / expected.norm();
+      EXPECT_LT(error, 5e4 * 1e-6);
+      EXPECT_GT(error, 1e-12);  // it is single precision
+      // Its backward error, against 8 >= |A| (Gershgorin) and single precision's 6e-8.
+      const double backward = (b - a * solutions.back()).norm() / (8.0 * solutions.back().norm());
+      EXPECT_LT(backward, 100 * 6e-8) << error;
+      EXPECT_FALSE(f.factorise(indefinite, true));
+      ASSERT_TRUE(f.factorise(definite));
+      EXPECT_TRUE(f.exact());
+      EXPECT_EQ(f.solve(b), expected);
+    }
+    omp_set_num_threads(saved);
+    EXPECT_EQ(solutions[0], solutions[1]);
+  }
 }
 
 }  // namespace
