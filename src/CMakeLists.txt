@@ -15,6 +15,7 @@ add_library(granpile_core STATIC
   granpile/world/mirror_symmetry.cpp
   granpile/world/supernodal_halves.cpp
   granpile/world/single_supernodal.cpp
+  granpile/world/refined_solve.cpp
   granpile/world/blas_setup.cpp
   granpile/scenario/pile_builder.cpp
   granpile/scenario/scenario_schema.cpp

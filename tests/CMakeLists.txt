@@ -12,6 +12,7 @@ add_executable(granpile_tests
   unit/scenario/coarse_start_test.cpp
   unit/analysis/stress_test.cpp
   unit/world/sparse_cholesky_test.cpp
+  unit/world/refined_solve_test.cpp
   unit/world/amd_ordering_test.cpp
   unit/world/mirror_symmetry_test.cpp
   physics/collision_test.cpp

@@ -49,6 +49,7 @@
 #include "granpile/world/local_relax.hpp"
 #include "granpile/world/mirror_symmetry.hpp"
 #include "granpile/world/pile_energy.hpp"
+#include "granpile/world/refined_solve.hpp"
 #include "granpile/world/simulation.hpp"
 #include "granpile/world/sparse_cholesky.hpp"
 
@@ -59,6 +60,8 @@ using SparseMatrix = Eigen::SparseMatrix<double>;
 
 constexpr int kMaxCgIterations = 6;                // beyond this, factorise H anew
 constexpr int kMaxRefinements = 20;                // on a single-precision factor
+constexpr double kCertificateTolerance = 1e-8;     // its check of a minimum converges to this
+constexpr int kMaxCertificateIterations = 30;      // within these
 constexpr double kCgResidual = 1e-2;               // conjugate gradients are tried below this,
 constexpr long kMaxChangedForCg = 12;              // after at most this many contact changes
 constexpr double kShiftGrow = 4.0;                 // mu while H + mu M is not positive definite
@@ -102,48 +105,6 @@ class EarlierFactorisation {
   const SparseCholesky* f_ = nullptr;
 };
 
-// (H + mu M) x = b by conjugate gradients preconditioned by a factorisation `f` of it, to a
-// relative residual `tolerance` in at most `maxIterations`: for a single-precision factor, whose
-// own solve is exact only to its rounding. A direction of non-positive curvature shows that
-// H + mu M is not positive definite after all (`indefinite`).
-struct Refined {
-  Eigen::VectorXd x;
-  int iterations = 0;
-  bool converged = false;
-  bool indefinite = false;
-};
-Refined refine(const SparseMatrix& h, const Eigen::VectorXd& shift, const SparseCholesky& f,
-               const Eigen::VectorXd& b, double tolerance, int maxIterations) {
-  Refined out;
-  out.x = Eigen::VectorXd::Zero(b.size());
-  Eigen::VectorXd r = b;
-  Eigen::VectorXd z = f.solve(r);
-  Eigen::VectorXd p = z;
-  double rz = r.dot(z);
-  const double target = tolerance * b.norm();
-  while (out.iterations < maxIterations) {
-    ++out.iterations;
-    const Eigen::VectorXd q = h.selfadjointView<Eigen::Lower>() * p + shift.cwiseProduct(p);
-    const double curvature = p.dot(q);
-    if (!(curvature > 0.0)) {
-      out.indefinite = true;
-      return out;
-    }
-    const double alpha = rz / curvature;
-    out.x += alpha * p;
-    r -= alpha * q;
-    if (r.norm() <= target) {
-      out.converged = true;
-      return out;
-    }
-    z = f.solve(r);
-    const double rzNext = r.dot(z);
-    p = z + (rzNext / rz) * p;
-    rz = rzNext;
-  }
-  return out;
-}
-
 // Newton directions and the factorisations behind them; the fill-reducing ordering is computed
 // once per pattern (the Hessian's pattern changes only with the neighbour list).
 class DirectionSolver {
@@ -151,24 +112,39 @@ class DirectionSolver {
   DirectionSolver(CholeskyKind kind, std::vector<std::int8_t> sides, FillOrdering ordering,
                   long singleMinUnknowns)
       : f_(kind, ordering), sides_(std::move(sides)), singleMinUnknowns_(singleMinUnknowns) {}
-  // True when `a` is positive definite (with `single`, to single precision: SparseCholesky).
-  bool factorise(const SparseMatrix& a, long patternId, bool single = false) {
+  // True when `a` is positive definite. With `maySingle`, from singleMinUnknowns_ unknowns on,
+  // the factor is in single precision (SparseCholesky): positive definite to that precision.
+  bool factorise(const SparseMatrix& a, long patternId, bool maySingle = false) {
     if (patternId != pattern_) {
       f_.analyse(a, sides_);
       pattern_ = patternId;
     }
     ++factorisations_;
-    valid_ = f_.factorise(a, single);
+    valid_ = f_.factorise(a, maySingle && a.rows() >= singleMinUnknowns_);
     return valid_;
+  }
+  // Whether `a` is positive definite, for the check of a minimum: where the directions use
+  // single-precision factors, from such a factor (definiteFromFactor, refined_solve.hpp); where it
+  // fails or leaves doubt, from a double-precision one. At L = 3000 CHOLMOD's double factor
+  // held 1.75 GB.
+  bool isDefinite(const SparseMatrix& a, long patternId) {
+    const bool definite = factorise(a, patternId, true);
+    if (f_.exact()) return definite;
+    if (definite) {
+      const std::optional<bool> answer = definiteFromFactor(
+          a, f_, kCertificateTolerance, kMaxCertificateIterations, cgIterations_);
+      if (answer) return *answer;
+    }
+    return factorise(a, patternId);
   }
   // True when H + mu M is positive definite. It is formed in H's own storage (a copy held 270 MB
   // more at L = 3000), and H's diagonal is put back bit for bit after.
   bool factoriseShifted(SparseMatrix& h, const Eigen::VectorXd& mass, double mu, long patternId,
-                        bool single = false) {
-    if (mu == 0.0) return factorise(h, patternId, single);
+                        bool maySingle = false) {
+    if (mu == 0.0) return factorise(h, patternId, maySingle);
     const Eigen::VectorXd diagonal = h.diagonal();  // the pattern holds the whole diagonal
     h.diagonal() += mu * mass;
-    const bool definite = factorise(h, patternId, single);
+    const bool definite = factorise(h, patternId, maySingle);
     h.diagonal() = diagonal;
     return definite;
   }
@@ -228,7 +204,7 @@ class DirectionSolver {
   // does not reach it, from a double-precision one.
   bool directionAt(SparseMatrix& h, const Eigen::VectorXd& mass, double mu, long patternId,
                    const Eigen::VectorXd& g, double tolerance, Eigen::VectorXd& d) {
-    if (!factoriseShifted(h, mass, mu, patternId, h.rows() >= singleMinUnknowns_)) return false;
+    if (!factoriseShifted(h, mass, mu, patternId, true)) return false;
     if (!f_.exact()) {
       const Refined r = refine(h, mu * mass, f_, -g, tolerance, kMaxRefinements);
       cgIterations_ += r.iterations;
@@ -335,13 +311,13 @@ RelaxResult Simulation::relaxByNewton(const CheckCallback& onCheck) {
   // blocks are. Where one is not, the state is a saddle (or a minimum among the symmetric states
   // alone), and the iteration goes on with the whole H.
   const auto atMinimum = [&](const Eigen::VectorXd& x) {
-    if (symmetric && solver->factorise(h.lower, hPattern)) {
+    if (symmetric && solver->isDefinite(h.lower, hPattern)) {
       // The antisymmetric block has the symmetric one's pattern (each grain off the axis has
       // both coordinates in either, each on it one), so it takes its place and its analysis:
       // a second pattern and its work arrays raised the L = 3000 peak from 3.59 to 4.34 GiB.
       energy->placeBlocks(neighbors_.pairs(), MirrorBasis(*mirror, Parity::Antisymmetric), h);
       energy->hessian(x, neighbors_.pairs(), h);
-      if (solver->factorise(h.lower, hPattern)) return true;
+      if (solver->isDefinite(h.lower, hPattern)) return true;
     }
     if (symmetric) {
       symmetric.reset();
@@ -353,7 +329,7 @@ RelaxResult Simulation::relaxByNewton(const CheckCallback& onCheck) {
       hPattern = -1;  // the whole H from here on
       assemble(x, {});
     }
-    return solver->factorise(h.lower, hPattern);
+    return solver->isDefinite(h.lower, hPattern);
   };
 
   // The pairs the first step holds closed: from the untouched lattice the touching ones, from
@@ -488,7 +464,7 @@ RelaxResult Simulation::relaxByNewton(const CheckCallback& onCheck) {
     bool factorisedExact = false;  // H's factorisation is current: CG on it converges at once
     assemble(x, {});
     if (holding && !settings_.newtonFromLattice) {
-      factorisedExact = solver->factorise(h.lower, hPattern);
+      factorisedExact = solver->factorise(h.lower, hPattern, true);
       noteFactorisation();
       holding = !factorisedExact;
     }

@@ -58,8 +58,9 @@ struct RelaxSettings {
   /// Newton with the supernodal kind: from this many unknowns in the factorised matrix, the
   /// directions come from single-precision factors refined by conjugate gradients
   /// (world/single_supernodal.hpp), which at L = 3000 take 0.55 of the time of CHOLMOD's
-  /// double-precision ones. The check of the minimum stays in double precision.
-  long newtonSingleMinUnknowns = 100000;
+  /// double-precision ones; L = 400 (26 600 unknowns) takes 0.88 of its time with them
+  /// (docs/performance.md). The check of the minimum stays in double precision.
+  long newtonSingleMinUnknowns = 20000;
 };
 
 }  // namespace granpile
