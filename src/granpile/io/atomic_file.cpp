@@ -11,11 +11,18 @@
 namespace granpile {
 
 void writeFileAtomically(const std::filesystem::path& path, std::string_view content) {
+  writeFileAtomically(path, [&](std::ostream& out) {
+    out.write(content.data(), static_cast<std::streamsize>(content.size()));
+  });
+}
+
+void writeFileAtomically(const std::filesystem::path& path,
+                         const std::function<void(std::ostream&)>& write) {
   std::filesystem::path temp = path;
   temp += fmt::format(".tmp.{}", ::getpid());
   {
     std::ofstream out(temp, std::ios::binary | std::ios::trunc);
-    out.write(content.data(), static_cast<std::streamsize>(content.size()));
+    if (out) write(out);
     out.flush();
     if (!out) {
       const std::string reason = std::strerror(errno);

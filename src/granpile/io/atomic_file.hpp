@@ -1,6 +1,8 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
+#include <ostream>
 #include <string_view>
 
 namespace granpile {
@@ -9,5 +11,8 @@ namespace granpile {
 /// interrupted run never leaves a half-written file under the final name. Throws
 /// std::runtime_error naming the path when the file cannot be written.
 void writeFileAtomically(const std::filesystem::path& path, std::string_view content);
+/// The same, for a file that `write` writes in pieces.
+void writeFileAtomically(const std::filesystem::path& path,
+                         const std::function<void(std::ostream&)>& write);
 
 }  // namespace granpile

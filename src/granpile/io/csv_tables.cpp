@@ -2,16 +2,14 @@
 
 #include <fmt/format.h>
 
-#include <iterator>
-
 namespace granpile {
 
 // Numbers are written in fmt's shortest round-trip form: reading them back gives the same
 // doubles.
 
-std::string particlesCsv(const ParticleStore& p, const PileAnalysis& a) {
-  std::string out = "id,layer,fixed,x,z,angle,vx,vz,Sxx,Szz,Sxz,Szx,omega,shape\n";
-  auto it = std::back_inserter(out);
+void writeParticlesCsv(TextStream& out, const ParticleStore& p, const PileAnalysis& a) {
+  auto it = out.it();
+  fmt::format_to(it, "id,layer,fixed,x,z,angle,vx,vz,Sxx,Szz,Sxz,Szx,omega,shape\n");
   for (std::size_t i = 0; i < p.size(); ++i) {
     const Stress2& s = a.stress[i];
     const long shape = p.isPolygon(i) ? static_cast<long>(p.shapeIndex[i]) : -1;
@@ -19,23 +17,23 @@ std::string particlesCsv(const ParticleStore& p, const PileAnalysis& a) {
                    p.isFixed(i) ? 1 : 0, p.position[i].x, p.position[i].z, p.angle[i],
                    p.velocity[i].x, p.velocity[i].z, s.xx, s.zz, s.xz, s.zx, p.angularVelocity[i],
                    shape);
+    out.pass();
   }
-  return out;
 }
 
-std::string contactsCsv(std::span<const Contact> contacts) {
-  std::string out = "i,j,cx,cz,nx,nz,overlap,fn,area\n";
-  auto it = std::back_inserter(out);
+void writeContactsCsv(TextStream& out, std::span<const Contact> contacts) {
+  auto it = out.it();
+  fmt::format_to(it, "i,j,cx,cz,nx,nz,overlap,fn,area\n");
   for (const Contact& c : contacts) {
     fmt::format_to(it, "{},{},{},{},{},{},{},{},{}\n", c.i, c.j, c.point.x, c.point.z, c.normal.x,
                    c.normal.z, c.overlap, c.normalForce, c.area);
+    out.pass();
   }
-  return out;
 }
 
-std::string rowsCsv(const ParticleStore& p, const PileAnalysis& a) {
-  std::string out = "row,index,x,X,Sxx,Szz,Sxz,Szx,Smax,Smin,phi_deg,angle\n";
-  auto it = std::back_inserter(out);
+void writeRowsCsv(TextStream& out, const ParticleStore& p, const PileAnalysis& a) {
+  auto it = out.it();
+  fmt::format_to(it, "row,index,x,X,Sxx,Szz,Sxz,Szx,Smax,Smin,phi_deg,angle\n");
   int index = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {
     index = (i > 0 && p.layer[i] == p.layer[i - 1]) ? index + 1 : 0;
@@ -43,8 +41,8 @@ std::string rowsCsv(const ParticleStore& p, const PileAnalysis& a) {
     const PrincipalStress& q = a.principal[i];
     fmt::format_to(it, "{},{},{},{},{},{},{},{},{},{},{},{}\n", p.layer[i], index, p.position[i].x,
                    a.X[i], s.xx, s.zz, s.xz, s.zx, q.max, q.min, q.phiDeg, p.angle[i]);
+    out.pass();
   }
-  return out;
 }
 
 }  // namespace granpile

@@ -2,21 +2,22 @@
 /// The CSV files of a run (docs/outputs.md): formatting only, no physics.
 
 #include <span>
-#include <string>
 
 #include "granpile/analysis/pile_analysis.hpp"
 #include "granpile/contact/contact.hpp"
 #include "granpile/core/particle_store.hpp"
+#include "granpile/io/text_stream.hpp"
 
 namespace granpile {
 
 /// particles.csv: id,layer,fixed,x,z,angle,vx,vz,Sxx,Szz,Sxz,Szx.
-std::string particlesCsv(const ParticleStore& particles, const PileAnalysis& analysis);
+void writeParticlesCsv(TextStream& out, const ParticleStore& particles,
+                       const PileAnalysis& analysis);
 
 /// contacts.csv: i,j,cx,cz,nx,nz,overlap,fn.
-std::string contactsCsv(std::span<const Contact> contacts);
+void writeContactsCsv(TextStream& out, std::span<const Contact> contacts);
 
 /// rows.csv: row,index,x,X,Sxx,Szz,Sxz,Szx,Smax,Smin,phi_deg, one line per particle.
-std::string rowsCsv(const ParticleStore& particles, const PileAnalysis& analysis);
+void writeRowsCsv(TextStream& out, const ParticleStore& particles, const PileAnalysis& analysis);
 
 }  // namespace granpile

@@ -5,25 +5,27 @@
 /// (its y axis is granpile's z). Tensors are written as 9 components in that frame.
 
 #include <span>
-#include <string>
 
 #include "granpile/analysis/pile_analysis.hpp"
 #include "granpile/contact/contact.hpp"
 #include "granpile/core/particle_store.hpp"
+#include "granpile/io/text_stream.hpp"
 
 namespace granpile {
 
 /// particles.vtu: one point and one vertex cell per particle, with id, layer, fixed, diameter,
 /// velocity, angle, omega, the stress tensor S, S_max, S_min and phi_deg as point data.
-std::string particlesVtu(const ParticleStore& particles, const PileAnalysis& analysis);
+void writeParticlesVtu(TextStream& out, const ParticleStore& particles,
+                       const PileAnalysis& analysis);
 
 /// polygons.vtu: every polygon as a VTK polygon cell at its placed vertices, with the same
 /// per-particle arrays as cell data (polygon systems only).
-std::string polygonsVtu(const ParticleStore& particles, const PileAnalysis& analysis);
+void writePolygonsVtu(TextStream& out, const ParticleStore& particles,
+                      const PileAnalysis& analysis);
 
 /// contacts.vtu: the particle centres as points and one line cell per closed contact, with the
 /// normal force fn and the overlap as cell data.
-
-std::string contactsVtu(const ParticleStore& particles, std::span<const Contact> contacts);
+void writeContactsVtu(TextStream& out, const ParticleStore& particles,
+                      std::span<const Contact> contacts);
 
 }  // namespace granpile

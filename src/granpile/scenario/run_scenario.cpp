@@ -200,16 +200,17 @@ nlohmann::json summaryJson(const RunOutcome& o) {
 
 void writeRunOutputs(const std::filesystem::path& dir, const RunOutcome& o) {
   std::filesystem::create_directories(dir);
-  using Text = std::function<std::string()>;
+  using Text = std::function<void(TextStream&)>;
   std::vector<std::pair<const char*, Text>> files = {
-      {"particles.csv", [&] { return particlesCsv(o.particles, o.analysis); }},
-      {"contacts.csv", [&] { return contactsCsv(o.contacts); }},
-      {"rows.csv", [&] { return rowsCsv(o.particles, o.analysis); }},
-      {"particles.vtu", [&] { return particlesVtu(o.particles, o.analysis); }},
-      {"contacts.vtu", [&] { return contactsVtu(o.particles, o.contacts); }},
+      {"particles.csv", [&](TextStream& out) { writeParticlesCsv(out, o.particles, o.analysis); }},
+      {"contacts.csv", [&](TextStream& out) { writeContactsCsv(out, o.contacts); }},
+      {"rows.csv", [&](TextStream& out) { writeRowsCsv(out, o.particles, o.analysis); }},
+      {"particles.vtu", [&](TextStream& out) { writeParticlesVtu(out, o.particles, o.analysis); }},
+      {"contacts.vtu", [&](TextStream& out) { writeContactsVtu(out, o.particles, o.contacts); }},
   };
   if (!o.particles.shapes.empty()) {
-    files.emplace_back("polygons.vtu", [&] { return polygonsVtu(o.particles, o.analysis); });
+    files.emplace_back("polygons.vtu",
+                       [&](TextStream& out) { writePolygonsVtu(out, o.particles, o.analysis); });
   }
   // Formatting the numbers is most of the time (L = 1000: 1.3 s for 115 MB on one thread), and
   // the files are independent: one per thread. An exception may not leave an OpenMP thread, so
@@ -218,7 +219,10 @@ void writeRunOutputs(const std::filesystem::path& dir, const RunOutcome& o) {
   parallelTasks(static_cast<int>(files.size()), [&](int k) {
     const auto& [name, text] = files[static_cast<std::size_t>(k)];
     try {
-      writeFileAtomically(dir / name, text());
+      writeFileAtomically(dir / name, [&](std::ostream& file) {
+        TextStream out(file);
+        text(out);
+      });
     } catch (...) {
       failures[static_cast<std::size_t>(k)] = std::current_exception();
     }
