@@ -49,7 +49,7 @@ Supernode supernode(const cholmod_factor& f, std::size_t node) {
 
 bool SingleSupernodalFactor::factorise(const cholmod_factor& symbolic, const int* columns,
                                        const int* rows, const double* values,
-                                       const std::atomic<bool>* stop) {
+                                       const int* source, const std::atomic<bool>* stop) {
   const std::size_t nodes = symbolic.nsuper;
   const int n = static_cast<int>(symbolic.n);
   const auto* s = static_cast<const int*>(symbolic.s);
@@ -80,7 +80,7 @@ bool SingleSupernodalFactor::factorise(const cholmod_factor& symbolic, const int
     for (int j = sn.first; j < sn.end; ++j) {
       float* column = block + static_cast<std::size_t>(j - sn.first) * sn.rowCount;
       for (int k = columns[j]; k < columns[j + 1]; ++k) {
-        column[rowPlace[rows[k]]] = static_cast<float>(values[k]);
+        column[rowPlace[rows[k]]] = static_cast<float>(values[source[k]]);
       }
     }
     for (int d = head[node]; d != -1;) {

@@ -21,11 +21,12 @@ namespace granpile {
 class SingleSupernodalFactor {
  public:
   /// Factorises the n x n matrix whose lower triangle is given in compressed columns (`columns`,
-  /// `rows` sorted in each column, `values`), on the structure `symbolic` found for it
-  /// (cholmod_analyze, supernodal, in the matrix's own order; kept by the caller). False where a
-  /// pivot is not positive, or where `stop` (may be null) is found set between two supernodes.
+  /// `rows` sorted in each column, the k-th entry's value values[source[k]]: a principal
+  /// submatrix read in place), on the structure `symbolic` found for it (cholmod_analyze,
+  /// supernodal, in the matrix's own order; kept by the caller). False where a pivot is not
+  /// positive, or where `stop` (may be null) is found set between two supernodes.
   bool factorise(const cholmod_factor& symbolic, const int* columns, const int* rows,
-                 const double* values, const std::atomic<bool>* stop);
+                 const double* values, const int* source, const std::atomic<bool>* stop);
   /// b <- L^-1 b, and b <- L^-T b, for the last factor that succeeded.
   void solveLower(float* b) const;
   void solveUpper(float* b) const;

@@ -157,8 +157,7 @@ struct SupernodalHalves::Half {
       rows[k] = entries[byPlace[k]].second;
       source[k] = from[byPlace[k]];
     }
-    values.assign(rows.size(), 0.0);
-    cholmod_sparse a = lowerView(size(), columns.data(), rows.data(), values.data());
+    cholmod_sparse a = lowerView(size(), columns.data(), rows.data(), nullptr);
     factor = cholmod_analyze(&a, &c);
     check(c);
   }
@@ -167,19 +166,22 @@ struct SupernodalHalves::Half {
   // Only one factor is held: CHOLMOD's values are freed for a single-precision one, and the
   // single-precision one for CHOLMOD's.
   bool factorise(const SparseMatrix& lower, bool inSingle) {
-    for (std::size_t k = 0; k < values.size(); ++k) values[k] = lower.valuePtr()[source[k]];
     single = inSingle;
     if (single) {
       if (factor->xtype != CHOLMOD_PATTERN) {
         cholmod_change_factor(CHOLMOD_PATTERN, 1, 1, 1, 1, factor, &c);
         check(c);
       }
-      if (!singleFactor.factorise(*factor, columns.data(), rows.data(), values.data(),
-                                  stopFactorisation)) {
+      if (!singleFactor.factorise(*factor, columns.data(), rows.data(), lower.valuePtr(),
+                                  source.data(), stopFactorisation)) {
         return false;
       }
     } else {
       singleFactor.release();
+      // CHOLMOD's copy of the submatrix's values, for this factorisation only (90 MB at
+      // L = 3000).
+      std::vector<double> values(rows.size());
+      for (std::size_t k = 0; k < values.size(); ++k) values[k] = lower.valuePtr()[source[k]];
       cholmod_sparse a = lowerView(size(), columns.data(), rows.data(), values.data());
       cholmod_factorize(&a, factor, &c);
       if (c.status == CHOLMOD_NOT_POSDEF) return false;
@@ -249,7 +251,6 @@ struct SupernodalHalves::Half {
   std::vector<int> global;  // local index -> the matrix's
   int interior = 0;
   std::vector<int> columns, rows;
-  std::vector<double> values;
   std::vector<int> source;   // entries of `lower`, indexed by Eigen's int, as its own are
   Eigen::MatrixXd trailing;  // lower triangular
   Eigen::MatrixXd product;   // trailing trailing^T, lower triangle
