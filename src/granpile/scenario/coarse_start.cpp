@@ -95,6 +95,7 @@ std::vector<IndexPair> closedCounterparts(const std::vector<Vec2>& fine, const P
       if (counterpartClosed) expected.push_back({i, j});
     });
   }
+  expected.shrink_to_fit();  // 4.2 million pairs at L = 3000, kept until Newton's first step
   return expected;
 }
 

@@ -26,7 +26,7 @@ RunOutcome runPlan(RunPlan plan, const RunHook& hook, const SimulationState* res
   if (resume == nullptr) out.coarsePiles = startFromSmallerPile(plan, onCoarseCheck);
   // A resumed Newton run starts from the checkpoint's iterate, an estimate of its own.
   if (resume != nullptr) plan.settings.newtonFromLattice = false;
-  Simulation sim(std::move(plan.world), plan.settings);
+  Simulation sim(std::move(plan.world), std::move(plan.settings));
   if (resume != nullptr) sim.restore(*resume);
   out.relax = sim.relax([&](const StateCheck& c) { return !hook || hook(c, sim); });
   out.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -74,15 +74,20 @@ std::optional<MirrorSymmetry> MirrorSymmetry::find(const ParticleStore& p, doubl
   }
   MirrorSymmetry mirror;
   std::vector<std::size_t> grainOf(n, n);
+  std::size_t mobile = 0;
+  for (std::size_t i = 0; i < n; ++i) mobile += p.isFixed(i) ? 0 : 1;
+  mirror.particle_.reserve(mobile);
+  mirror.x_.reserve(mobile);
+  mirror.image_.reserve(mobile);
   for (std::size_t i = 0; i < n; ++i) {
     if (p.isFixed(i)) continue;
     grainOf[i] = mirror.particle_.size();
-    mirror.particle_.push_back(i);
+    mirror.particle_.push_back(static_cast<std::uint32_t>(i));
     mirror.x_.push_back(p.position[i].x);
   }
   for (const std::size_t i : mirror.particle_) {
     if (imageParticle[imageParticle[i]] != i) return std::nullopt;  // not one map
-    mirror.image_.push_back(grainOf[imageParticle[i]]);
+    mirror.image_.push_back(static_cast<std::uint32_t>(grainOf[imageParticle[i]]));
   }
   return mirror;
 }

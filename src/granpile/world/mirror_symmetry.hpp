@@ -48,8 +48,8 @@ class MirrorSymmetry {
   const std::vector<double>& x() const { return x_; }
 
  private:
-  std::vector<std::size_t> particle_;  // the particle of mobile grain g
-  std::vector<std::size_t> image_;     // the image of mobile grain g
+  std::vector<std::uint32_t> particle_;  // the particle of mobile grain g
+  std::vector<std::uint32_t> image_;     // the image of mobile grain g
   std::vector<double> x_;
 };
 

@@ -43,7 +43,6 @@
 #include <memory>
 #include <numbers>
 #include <optional>
-#include <unordered_set>
 #include <utility>
 
 #include "granpile/world/local_relax.hpp"
@@ -338,12 +337,18 @@ RelaxResult Simulation::relaxByNewton(const CheckCallback& onCheck) {
     if (settings_.newtonFromLattice) {
       return energy->pairsCloserThan(x, neighbors_.pairs(), kTouchingGap * settings_.skin);
     }
-    std::unordered_set<std::uint64_t> expected;
-    const auto key = [](IndexPair q) { return (std::uint64_t{q.i} << 32) | q.j; };
-    for (const IndexPair q : settings_.newtonClosedAtStart) expected.insert(key(q));
-    std::vector<char> held(neighbors_.pairs().size(), 0);
+    // Both in the order of (i, j), the list's own: one pass over each.
+    std::vector<IndexPair>& expected = settings_.newtonClosedAtStart;
+    const auto before = [](IndexPair a, IndexPair b) {
+      return a.i < b.i || (a.i == b.i && a.j < b.j);
+    };
+    std::sort(expected.begin(), expected.end(), before);
+    const std::span<const IndexPair> pairs = neighbors_.pairs();
+    std::vector<char> held(pairs.size(), 0);
+    auto next = expected.begin();
     for (std::size_t k = 0; k < held.size(); ++k) {
-      held[k] = expected.contains(key(neighbors_.pairs()[k])) ? 1 : 0;
+      while (next != expected.end() && before(*next, pairs[k])) ++next;
+      held[k] = next != expected.end() && !before(pairs[k], *next) ? 1 : 0;
     }
     return held;
   };
@@ -470,6 +475,7 @@ RelaxResult Simulation::relaxByNewton(const CheckCallback& onCheck) {
     }
     result.heldAtStart = result.heldAtStart || holding;
     const std::vector<char> heldMask = holding ? pairsToHold(x) : std::vector<char>{};
+    std::vector<IndexPair>().swap(settings_.newtonClosedAtStart);  // 34 MB at L = 3000
     const HeldPairs held{heldMask, touching};
     if (holding) assemble(x, held);
     if (residual < settings_.residual) {
@@ -548,8 +554,9 @@ RelaxResult Simulation::relaxByNewton(const CheckCallback& onCheck) {
     // those iterations factorise at once.
     const double tolerance =
         std::min(1e-2, std::max(1e-2 * residual, 0.1 * settings_.residual / residual));
-    const Eigen::VectorXd stepGradient =
-        holding ? energy->gradient(x, neighbors_.pairs(), held) : g;
+    Eigen::VectorXd heldGradient;
+    if (holding) heldGradient = energy->gradient(x, neighbors_.pairs(), held);
+    const Eigen::VectorXd& stepGradient = holding ? heldGradient : g;
     const Eigen::VectorXd systemStep = solver->direction(
         h.lower, hPattern, symmetric ? symmetric->reduce(stepGradient) : stepGradient, tolerance,
         factorisedExact || (residual < kCgResidual && fewContactsChanged()), systemMass(),

@@ -16,7 +16,8 @@ Refined refine(const Eigen::SparseMatrix<double>& h, const Eigen::VectorXd& shif
   const double target = tolerance * b.norm();
   while (out.iterations < maxIterations) {
     ++out.iterations;
-    const Eigen::VectorXd q = h.selfadjointView<Eigen::Lower>() * p + shift.cwiseProduct(p);
+    Eigen::VectorXd& q = z;  // A p, in z's place (z is made anew from r below)
+    q = h.selfadjointView<Eigen::Lower>() * p + shift.cwiseProduct(p);
     const double curvature = p.dot(q);
     if (!(curvature > 0.0)) {
       out.indefinite = true;

@@ -35,14 +35,14 @@ constexpr double kLeastDamping = 0.125;
 constexpr double kMostDamping = 2.0;
 }  // namespace
 
-Simulation::Simulation(World world, const RelaxSettings& settings)
+Simulation::Simulation(World world, RelaxSettings settings)
     : world_(std::move(world)),
-      settings_(settings),
-      gear_(settings.dt),
-      spin_(settings.dt),
+      settings_(std::move(settings)),
+      gear_(settings_.dt),
+      spin_(settings_.dt),
       rotates_(actsOnPolygons(world_.law)),
-      neighbors_(settings.skin),
-      acceleration_(settings.method == RelaxMethod::Fire ? world_.particles.size() : 0),
+      neighbors_(settings_.skin),
+      acceleration_(settings_.method == RelaxMethod::Fire ? world_.particles.size() : 0),
       angularAcceleration_(rotates_ ? world_.particles.size() : 0),
       elasticLaw_(withoutDamping(world_.law)) {
   const ParticleStore& p = world_.particles;
@@ -53,12 +53,12 @@ Simulation::Simulation(World world, const RelaxSettings& settings)
                                    rotates_ ? "polygons" : "disks"));
     }
   }
-  fire_.dt = settings.dt;
+  fire_.dt = settings_.dt;
   fire_.alpha = kFireAlphaStart;
-  damping_.gamma = settings.globalDamping;
+  damping_.gamma = settings_.globalDamping;
   // Newton moves the particles without the integrator, whose six arrays held 144 MB at
   // L = 3000.
-  if (settings.method != RelaxMethod::Newton) gear_.start(p.position, p.velocity);
+  if (settings_.method != RelaxMethod::Newton) gear_.start(p.position, p.velocity);
   if (rotates_) spin_.start(p.angle, p.angularVelocity);
   neighbors_.build(world_.particles);
   // The domain: the initial bounding box, grown by its larger side in every direction.
@@ -69,7 +69,7 @@ Simulation::Simulation(World world, const RelaxSettings& settings)
     domainHigh_ = {std::max(domainHigh_.x, x.x), std::max(domainHigh_.z, x.z)};
   }
   const double margin =
-      std::max({domainHigh_.x - domainLow_.x, domainHigh_.z - domainLow_.z, 4.0 * settings.skin});
+      std::max({domainHigh_.x - domainLow_.x, domainHigh_.z - domainLow_.z, 4.0 * settings_.skin});
   domainLow_ -= Vec2{margin, margin};
   domainHigh_ += Vec2{margin, margin};
 }

@@ -108,7 +108,7 @@ class Simulation {
 
   /// Takes the world at rest; `settings` must be fully resolved. Throws InputError when the
   /// law does not act on the world's shapes (disk laws on disks, AreaLaw on polygons).
-  Simulation(World world, const RelaxSettings& settings);
+  Simulation(World world, RelaxSettings settings);
 
   /// One step of the relaxation method: a Gear predictor-corrector step, or a FIRE step.
   void step();

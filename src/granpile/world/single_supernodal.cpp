@@ -48,8 +48,8 @@ Supernode supernode(const cholmod_factor& f, std::size_t node) {
 }  // namespace
 
 bool SingleSupernodalFactor::factorise(const cholmod_factor& symbolic, const int* columns,
-                                       const int* rows, const double* values,
-                                       const int* source, const std::atomic<bool>* stop) {
+                                       const int* rows, const double* values, const int* source,
+                                       const std::atomic<bool>* stop) {
   const std::size_t nodes = symbolic.nsuper;
   const int n = static_cast<int>(symbolic.n);
   const auto* s = static_cast<const int*>(symbolic.s);

@@ -160,6 +160,7 @@ struct SupernodalHalves::Half {
     cholmod_sparse a = lowerView(size(), columns.data(), rows.data(), nullptr);
     factor = cholmod_analyze(&a, &c);
     check(c);
+    cholmod_free_work(&c);  // the analysis's work arrays, which a factorisation sizes anew
   }
 
   // True when positive definite; then `trailing` holds the separator's block of the factor.
@@ -184,6 +185,7 @@ struct SupernodalHalves::Half {
       for (std::size_t k = 0; k < values.size(); ++k) values[k] = lower.valuePtr()[source[k]];
       cholmod_sparse a = lowerView(size(), columns.data(), rows.data(), values.data());
       cholmod_factorize(&a, factor, &c);
+      cholmod_free_work(&c);
       if (c.status == CHOLMOD_NOT_POSDEF) return false;
       check(c);
     }
@@ -233,7 +235,8 @@ struct SupernodalHalves::Half {
       } else {
         singleFactor.solveUpper(y.data());
       }
-      return y.cast<double>();
+      b = y.cast<double>();
+      return b;
     }
     cholmod_dense view = vectorView(b);
     cholmod_dense* x = cholmod_solve(system, factor, &view, &c);
@@ -332,7 +335,10 @@ bool SupernodalHalves::factorise(const SparseMatrix& lower, bool single) {
     schur_(separatorPlaces_[k].first, separatorPlaces_[k].second) =
         -lower.valuePtr()[separatorEntries_[k]];
   }
-  for (const auto& half : halves_) schur_ += half->product;
+  for (const auto& half : halves_) {
+    schur_ += half->product;
+    half->product = Eigen::MatrixXd();  // 16 MB each at L = 3000, until the next factorisation
+  }
   const int n = static_cast<int>(ns);
   int info = 0;
   dpotrf_("L", &n, schur_.data(), &n, &info, 1);
