@@ -204,6 +204,11 @@ int main(int argc, char** argv) {
   // peak memory (docs/performance.md).
   mallopt(M_MMAP_THRESHOLD, 32 << 20);
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  // One heap for all threads: the halves of a factorisation allocate on their own threads, and
+  // memory one thread's heap freed was not reused by the other's. At L = 3000 the peak went from
+  // 2 085 436 to 2 026 408 kB, L = 100 took the same time (docs/performance.md); no thread
+  // allocates inside the MD or FIRE steps.
+  mallopt(M_ARENA_MAX, 1);
   // Before anything runs, so that no BLAS worker thread spins beside granpile's own.
   granpile::setUpBlas();
   CLI::App app{"granpile: static granular piles in 2D by discrete-element simulation"};
