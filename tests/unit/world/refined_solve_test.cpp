@@ -12,23 +12,10 @@
 #include <numbers>
 #include <vector>
 
+#include "grid_laplacian.hpp"
+
 namespace granpile {
 namespace {
-
-// The lower triangle of the 5-point Laplacian on an m x m grid plus shift I: eigenvalues
-// 4 - 2 cos(k pi / (m + 1)) - 2 cos(l pi / (m + 1)) + shift, the lowest (k = l = 1)
-// 4 - 4 cos(pi / (m + 1)) + shift.
-Eigen::SparseMatrix<double> gridLaplacian(int m, double shift) {
-  std::vector<Eigen::Triplet<double>> t;
-  for (int i = 0; i < m * m; ++i) {
-    t.emplace_back(i, i, 4.0 + shift);
-    if (i % m + 1 < m) t.emplace_back(i + 1, i, -1.0);
-    if (i + m < m * m) t.emplace_back(i + m, i, -1.0);
-  }
-  Eigen::SparseMatrix<double> a(m * m, m * m);
-  a.setFromTriplets(t.begin(), t.end());
-  return a;
-}
 
 constexpr int kSide = 120;                                                    // 14 400 unknowns
 const double kLowest = 4.0 - 4.0 * std::cos(std::numbers::pi / (kSide + 1));  // 2.7e-3

@@ -19,6 +19,7 @@
 
 #include "granpile/world/blas_setup.hpp"
 #include "granpile/world/supernodal_halves.hpp"
+#include "grid_laplacian.hpp"
 
 extern "C" void dpotrf_(  // NOLINT(readability-identifier-naming): LAPACK's name
     const char* uplo, const int* n, double* a, const int* lda, int* info, std::size_t);
@@ -78,20 +79,6 @@ TEST(SparseCholesky, RunsTheBlasKernelsOfThisCpuAndTheyFactoriseADenseBlock) {
   ASSERT_TRUE(f.factorise(lower));
   const Eigen::VectorXd expected = dense.llt().solve(b);
   EXPECT_LT((f.solve(b) - expected).norm(), 1e-12 * expected.norm());
-}
-
-// The lower triangle of the 5-point Laplacian on an m x m grid plus shift I: eigenvalues
-// 4 - 2 cos(k pi / (m + 1)) - 2 cos(l pi / (m + 1)) + shift.
-Eigen::SparseMatrix<double> gridLaplacian(int m, double shift) {
-  std::vector<Eigen::Triplet<double>> t;
-  for (int i = 0; i < m * m; ++i) {
-    t.emplace_back(i, i, 4.0 + shift);
-    if (i % m + 1 < m) t.emplace_back(i + 1, i, -1.0);
-    if (i + m < m * m) t.emplace_back(i + m, i, -1.0);
-  }
-  Eigen::SparseMatrix<double> a(m * m, m * m);
-  a.setFromTriplets(t.begin(), t.end());
-  return a;
 }
 
 // Above SupernodalHalves::kSplitUnknowns the supernodal factorisation is split in the halves
