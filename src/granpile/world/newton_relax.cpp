@@ -68,6 +68,8 @@ constexpr long kMaxShiftSkips = 4;                 // directions that keep the l
 constexpr int kEnergyMemory = 5;                   // the non-monotone rule's reference energies
 constexpr double kSufficientDecrease = 1e-4;       // Armijo's constant
 constexpr int kMaxHalvings = 50;                   // a step shorter than 2^-50 of Newton's: give up
+constexpr double kNearlyLinear = 0.9;              // a whole step's fall over its slope: longer
+constexpr double kMaxExtension = 8.0;              // steps, up to this many Newton steps
 constexpr int kInverseIterations = 40;             // for the negative-curvature direction
 constexpr int kMaxEscapes = 20;                    // saddles left before the run gives up
 constexpr double kEscapeShiftStep = 16.0;          // the search for the escape's shift
@@ -252,8 +254,9 @@ RelaxResult Simulation::relaxByNewton(const CheckCallback& onCheck) {
   // overshoots contact after contact. The linear law with that stiffness first finds nearly the
   // right contact set and displacements; the true law then starts from there.
   // (Built only then: at L = 3000 each PileEnergy holds 90 MB.)
+  const bool nonlinearLaw = !std::holds_alternative<LinearLaw>(world_.law);
   std::optional<PileEnergy> linear;
-  if (settings_.newtonFromLattice && !std::holds_alternative<LinearLaw>(world_.law)) {
+  if (settings_.newtonFromLattice && nonlinearLaw) {
     linear.emplace(p, LinearLaw({touching, 0.0}), world_.gravity);
   }
   const PileEnergy* energy = linear ? &*linear : &exact;
@@ -574,6 +577,8 @@ RelaxResult Simulation::relaxByNewton(const CheckCallback& onCheck) {
     const long buildBefore = neighbors_.builds();
     const std::vector<char> closedBefore = mayGoLocal ? closedAt() : std::vector<char>{};
     bool accepted = false;
+    const double before = pi;
+    const double whole = t;
     for (int halvings = 0; halvings <= kMaxHalvings && !accepted; ++halvings, t *= 0.5) {
       const Eigen::VectorXd trialX = x + t * d;
       moveTo(trialX);
@@ -585,6 +590,29 @@ RelaxResult Simulation::relaxByNewton(const CheckCallback& onCheck) {
         x = trialX;
         pi = trial;
         accepted = true;
+      }
+    }
+    // A whole step whose energy fell nearly as much as its slope predicts (along a quadratic it
+    // falls by half that): under a nonlinear law the energy is then nearly linear along it, as
+    // where Hertz contacts soften while they open (E ~ overlap^(5/2): Newton takes such an
+    // overlap only to a third), so longer steps are tried while they lower it, within the trust
+    // region. L = 3000 Hertz took 52 iterations instead of 140. (Under the linear law the same
+    // steps took L = 3000 from 55 iterations to 77: there the energy bends only where contacts
+    // open or close within the step.)
+    if (nonlinearLaw && accepted && t == 0.5 * whole &&
+        pi - before <= kNearlyLinear * whole * slope) {
+      const double longest = std::min(kMaxExtension, settings_.skin / d.cwiseAbs().maxCoeff());
+      for (double reached = whole, longer = 2.0 * whole; longer <= longest; longer *= 2.0) {
+        const Eigen::VectorXd farX = x + (longer - reached) * d;
+        moveTo(farX);
+        const double far = energy->energy(farX, neighbors_.pairs());
+        if (!(far < pi)) {
+          moveTo(x);
+          break;
+        }
+        x = farX;
+        pi = far;
+        reached = longer;
       }
     }
     if (!accepted && holding) {
