@@ -236,6 +236,15 @@ std::set<std::pair<std::uint32_t, std::uint32_t>> contactSet(const RunOutcome& o
   return s;
 }
 
+// The largest distance, m, between a particle's final positions in two runs of the same pile.
+double largestShift(const RunOutcome& a, const RunOutcome& b) {
+  double largest = 0.0;
+  for (std::size_t i = 0; i < a.particles.size(); ++i) {
+    largest = std::max(largest, length(a.particles.position[i] - b.particles.position[i]));
+  }
+  return largest;
+}
+
 // L = 40 starts from the lattice; L = 100 from the static pile L = 50 (itself from L = 25), with
 // relax.coarse_start = false from the lattice, with CHOLMOD's supernodal factorisation instead of
 // the simplicial one that "auto" takes at this size, and on all the unknowns instead of the
@@ -320,11 +329,7 @@ TEST_P(NewtonLaw, StepsNearChangedContactsReachTheSameStaticState) {
   EXPECT_TRUE(local.relax.mirrorSymmetric);
   EXPECT_LT(local.relax.last.maxResidual, 1e-12);
   EXPECT_EQ(contactSet(plain), contactSet(local));
-  double largest = 0.0;
-  for (std::size_t i = 0; i < plain.particles.size(); ++i) {
-    largest = std::max(largest, length(plain.particles.position[i] - local.particles.position[i]));
-  }
-  EXPECT_LT(largest, 1e-15);  // m, against overlaps of about 1e-7 m
+  EXPECT_LT(largestShift(plain, local), 1e-15);  // m, against overlaps of about 1e-7 m
 }
 
 // The directions from single-precision factors refined by conjugate gradients
@@ -345,11 +350,7 @@ TEST_P(NewtonLaw, SinglePrecisionFactorsReachTheSameStaticState) {
   EXPECT_TRUE(single.relax.minimumVerified);
   EXPECT_LT(single.relax.last.maxResidual, 1e-12);
   EXPECT_EQ(contactSet(plain), contactSet(single));
-  double largest = 0.0;
-  for (std::size_t i = 0; i < plain.particles.size(); ++i) {
-    largest = std::max(largest, length(plain.particles.position[i] - single.particles.position[i]));
-  }
-  EXPECT_LT(largest, 1e-15);  // m, against overlaps of about 1e-7 m
+  EXPECT_LT(largestShift(plain, single), 1e-15);  // m, against overlaps of about 1e-7 m
 }
 
 INSTANTIATE_TEST_SUITE_P(Laws, NewtonLaw, testing::Values("linear", "hertz"));
@@ -466,12 +467,7 @@ TEST(NewtonCheckpoint, ResumesFromTheIterateItStoppedAt) {
   EXPECT_TRUE(resumed.relax.minimumVerified);
   EXPECT_LT(resumed.relax.last.step - 2, whole.relax.last.step);
   EXPECT_EQ(contactSet(resumed), contactSet(whole));
-  double largest = 0.0;
-  for (std::size_t i = 0; i < whole.particles.size(); ++i) {
-    largest =
-        std::max(largest, length(resumed.particles.position[i] - whole.particles.position[i]));
-  }
-  EXPECT_LT(largest, 1e-9 * plan.pile.diameter);
+  EXPECT_LT(largestShift(resumed, whole), 1e-9 * plan.pile.diameter);
 }
 
 // An estimate that left a gap where it expects a contact: a disk held just above the groove of

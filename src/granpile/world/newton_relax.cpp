@@ -577,6 +577,7 @@ RelaxResult Simulation::relaxByNewton(const CheckCallback& onCheck) {
     const long buildBefore = neighbors_.builds();
     const std::vector<char> closedBefore = mayGoLocal ? closedAt() : std::vector<char>{};
     bool accepted = false;
+    bool tookWhole = false;  // the first trial, t = whole, was accepted
     const double before = pi;
     const double whole = t;
     for (int halvings = 0; halvings <= kMaxHalvings && !accepted; ++halvings, t *= 0.5) {
@@ -590,6 +591,7 @@ RelaxResult Simulation::relaxByNewton(const CheckCallback& onCheck) {
         x = trialX;
         pi = trial;
         accepted = true;
+        tookWhole = halvings == 0;
       }
     }
     // A whole step whose energy fell nearly as much as its slope predicts (along a quadratic it
@@ -599,8 +601,7 @@ RelaxResult Simulation::relaxByNewton(const CheckCallback& onCheck) {
     // region. L = 3000 Hertz took 52 iterations instead of 140. (Under the linear law the same
     // steps took L = 3000 from 55 iterations to 77: there the energy bends only where contacts
     // open or close within the step.)
-    if (nonlinearLaw && accepted && t == 0.5 * whole &&
-        pi - before <= kNearlyLinear * whole * slope) {
+    if (nonlinearLaw && tookWhole && pi - before <= kNearlyLinear * whole * slope) {
       const double longest = std::min(kMaxExtension, settings_.skin / d.cwiseAbs().maxCoeff());
       for (double reached = whole, longer = 2.0 * whole; longer <= longest; longer *= 2.0) {
         const Eigen::VectorXd farX = x + (longer - reached) * d;

@@ -2,6 +2,9 @@
 // A test matrix with known eigenvalues, for the factorisations' tests.
 
 #include <Eigen/SparseCore>
+#include <cmath>
+#include <cstdint>
+#include <numbers>
 #include <vector>
 
 namespace granpile {
@@ -20,6 +23,19 @@ inline Eigen::SparseMatrix<double> gridLaplacian(int m, double shift) {
   Eigen::SparseMatrix<double> a(n, n);
   a.setFromTriplets(t.begin(), t.end());
   return a;
+}
+
+// Its lowest eigenvalue without the shift, 4 - 4 cos(pi / (m + 1)).
+inline double gridLowest(int m) {
+  return 4.0 - 4.0 * std::cos(std::numbers::pi / (m + 1));
+}
+
+// The grid's left and right halves of columns as the two sides of a split factorisation.
+inline std::vector<std::int8_t> gridHalves(int m) {
+  const Eigen::Index n = Eigen::Index{m} * m;
+  std::vector<std::int8_t> sides(static_cast<std::size_t>(n));
+  for (Eigen::Index i = 0; i < n; ++i) sides[i] = static_cast<std::int8_t>(i % m >= m / 2 ? 1 : 0);
+  return sides;
 }
 
 }  // namespace granpile

@@ -7,9 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/SparseCore>
-#include <cmath>
 #include <memory>
-#include <numbers>
 #include <vector>
 
 #include "grid_laplacian.hpp"
@@ -17,8 +15,8 @@
 namespace granpile {
 namespace {
 
-constexpr int kSide = 120;                                                    // 14 400 unknowns
-const double kLowest = 4.0 - 4.0 * std::cos(std::numbers::pi / (kSide + 1));  // 2.7e-3
+constexpr int kSide = 120;                 // 14 400 unknowns
+const double kLowest = gridLowest(kSide);  // 2.7e-3
 
 std::unique_ptr<SparseCholesky> singleFactor(const Eigen::SparseMatrix<double>& a) {
   auto f = std::make_unique<SparseCholesky>(CholeskyKind::Supernodal);

@@ -88,11 +88,10 @@ TEST(SparseCholesky, RunsTheBlasKernelsOfThisCpuAndTheyFactoriseADenseBlock) {
 TEST(SparseCholesky, SplitInTwoHalvesSolvesAlikeOnOneAndTwoThreads) {
   const int m = 250;  // 62 500 unknowns
   ASSERT_GE(m * m, SupernodalHalves::kSplitUnknowns);
-  const double lowest = 4.0 - 4.0 * std::cos(std::numbers::pi / (m + 1));
+  const double lowest = gridLowest(m);
   const Eigen::SparseMatrix<double> definite = gridLaplacian(m, 1e-3);
   const Eigen::SparseMatrix<double> indefinite = gridLaplacian(m, -1.5 * lowest);
-  std::vector<std::int8_t> sides(static_cast<std::size_t>(m * m));
-  for (int i = 0; i < m * m; ++i) sides[i] = static_cast<std::int8_t>(i % m >= m / 2 ? 1 : 0);
+  const std::vector<std::int8_t> sides = gridHalves(m);
   const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(m * m, -1.0, 3.0);
   SparseCholesky simplicial(CholeskyKind::Simplicial);
   simplicial.analyse(definite);
@@ -126,8 +125,7 @@ TEST(SparseCholesky, AHalfThatFailsStopsTheOtherAndLeavesNothingBehind) {
   const int m = 200;
   const Eigen::Index n = Eigen::Index{m} * m;
   const Eigen::SparseMatrix<double> definite = gridLaplacian(m, 1e-3);
-  std::vector<std::int8_t> sides(static_cast<std::size_t>(n));
-  for (Eigen::Index i = 0; i < n; ++i) sides[i] = static_cast<std::int8_t>(i % m >= m / 2 ? 1 : 0);
+  const std::vector<std::int8_t> sides = gridHalves(m);
   const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(n, -1.0, 3.0);
   SparseCholesky reference(CholeskyKind::Supernodal);
   reference.analyse(definite, sides);
@@ -159,11 +157,10 @@ TEST(SparseCholesky, AHalfThatFailsStopsTheOtherAndLeavesNothingBehind) {
 TEST(SparseCholesky, InSinglePrecisionSolvesToItsRoundingAndGivesWayToDouble) {
   const int m = 350;  // 122 500 unknowns
   const Eigen::Index n = Eigen::Index{m} * m;
-  const double lowest = 4.0 - 4.0 * std::cos(std::numbers::pi / (m + 1));
+  const double lowest = gridLowest(m);
   const Eigen::SparseMatrix<double> definite = gridLaplacian(m, 1e-3);
   const Eigen::SparseMatrix<double> indefinite = gridLaplacian(m, -1.5 * lowest);
-  std::vector<std::int8_t> split(static_cast<std::size_t>(n));
-  for (Eigen::Index i = 0; i < n; ++i) split[i] = static_cast<std::int8_t>(i % m >= m / 2 ? 1 : 0);
+  const std::vector<std::int8_t> split = gridHalves(m);
   const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(n, -1.0, 3.0);
   const auto a = definite.selfadjointView<Eigen::Lower>();
   for (const std::vector<std::int8_t>& sides : {split, std::vector<std::int8_t>{}}) {
