@@ -17,10 +17,10 @@
 
 #include "granpile/core/errors.hpp"
 #include "granpile/io/checkpoint.hpp"
+#include "granpile/linalg/blas_setup.hpp"
 #include "granpile/scenario/run_scenario.hpp"
 #include "granpile/scenario/scenario_parser.hpp"
 #include "granpile/scenario/scenario_schema.hpp"
-#include "granpile/world/blas_setup.hpp"
 #include "progress.hpp"
 #include "python_runner.hpp"
 
@@ -65,16 +65,16 @@ struct CheckpointPolicy {
 // status. A run cut short (aborted, or stopped by a signal) writes a checkpoint and its outputs
 // so far, marked not converged. The plan's particles go to the simulation (run_scenario.hpp).
 int runAndWrite(granpile::RunPlan run, const fs::path& out, const CheckpointPolicy& policy,
-                const granpile::SimulationState* resume = nullptr, double progressEvery = -1.0) {
+                const granpile::RelaxState* resume = nullptr, double progressEvery = -1.0) {
   using namespace granpile;
   const RunPlan plan = withoutParticles(run);  // what the hooks and messages read
   ProgressReporter progress(plan.settings, stderr, progressEvery);
   progress.phase(
       fmt::format("{}: {} law, L = {}, {} particles, dt = {:.3g} s, gamma = {:.3g} 1/s{}",
                   plan.spec.name, nameOf(plan.world.law), plan.pile.bottomCount,
-                  run.world.particles.size(), plan.settings.dt, plan.settings.globalDamping,
+                  run.world.particles.size(), plan.settings.dt, plan.settings.md.globalDamping,
                   resume ? fmt::format(", resuming at step {}", resume->step) : ""));
-  const auto checkpoint = [&](const SimulationState& state) {
+  const auto checkpoint = [&](const RelaxState& state) {
     writeCheckpoint(policy.path, {plan.spec.source, plan.spec.text, plan.spec.overrides, state});
   };
   auto lastCheckpoint = std::chrono::steady_clock::now();

@@ -26,7 +26,7 @@ double ProgressReporter::estimateSecondsLeft(const StateCheck& c) const {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   const double secondsPerStep = c.step > 0 ? elapsed / static_cast<double>(c.step) : 0.0;
   if (!c.rampDone) {
-    const double rampSteps = (settings_.rampTime - c.time) / settings_.dt;
+    const double rampSteps = (settings_.md.rampTime - c.time) / settings_.dt;
     return std::max(0.0, rampSteps) * secondsPerStep;
   }
   const auto stepsLeft = [&](double now, double before, double threshold) {
@@ -35,7 +35,7 @@ double ProgressReporter::estimateSecondsLeft(const StateCheck& c) const {
     return rate > 0.0 ? std::log(now / threshold) / rate : NAN;
   };
   const double steps = std::max(stepsLeft(c.maxResidual, previous_.maxResidual, settings_.residual),
-                                stepsLeft(c.keOverPe, previous_.keOverPe, settings_.keOverPe));
+                                stepsLeft(c.keOverPe, previous_.keOverPe, settings_.md.keOverPe));
   return steps * secondsPerStep;
 }
 
@@ -52,7 +52,7 @@ std::string ProgressReporter::progressText(const StateCheck& c, int smallerPile)
   const double left = estimateSecondsLeft(c);
   const std::string eta = std::isfinite(left) ? fmt::format("~{:.1f} s left", left) : "settling";
   const std::string damping =
-      settings_.adaptiveDamping ? fmt::format("  gamma = {:.3g} 1/s", c.globalDamping) : "";
+      settings_.md.adaptiveDamping ? fmt::format("  gamma = {:.3g} 1/s", c.globalDamping) : "";
   return fmt::format("step {:>9}  t = {:.4e} s  KE/PE = {:.2e}  residual = {:.2e}{}  {}", c.step,
                      c.time, c.keOverPe, c.maxResidual, damping, eta);
 }
@@ -60,7 +60,7 @@ std::string ProgressReporter::progressText(const StateCheck& c, int smallerPile)
 void ProgressReporter::onCheck(const StateCheck& c, int smallerPile) {
   if (c.rampDone && !rampReported_) {
     rampReported_ = true;  // FIRE and Newton have no ramp: full gravity from the start
-    if (settings_.rampTime > 0.0 && !terminal_) {
+    if (settings_.md.rampTime > 0.0 && !terminal_) {
       phase(fmt::format("gravity at full strength after {} steps", c.step));
     }
   }

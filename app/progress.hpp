@@ -7,8 +7,8 @@
 #include <cstdio>
 #include <string>
 
-#include "granpile/world/relax_settings.hpp"
-#include "granpile/world/simulation.hpp"
+#include "granpile/relax/relax_settings.hpp"
+#include "granpile/relax/simulation.hpp"
 
 namespace granpile {
 

@@ -13,11 +13,11 @@
 #include <string>
 #include <vector>
 
+#include "granpile/energy/pile_energy.hpp"
+#include "granpile/linalg/sparse_cholesky.hpp"
 #include "granpile/neighbor/verlet_list.hpp"
 #include "granpile/scenario/run_scenario.hpp"
 #include "granpile/scenario/scenario_parser.hpp"
-#include "granpile/world/pile_energy.hpp"
-#include "granpile/world/sparse_cholesky.hpp"
 
 namespace granpile {
 namespace {

@@ -35,6 +35,6 @@ foreach(component CHOLMOD AMD SuiteSparseConfig)
                         INTERFACE_INCLUDE_DIRECTORIES "${SUITESPARSE_INCLUDE_DIR}")
 endforeach()
 # The BLAS and LAPACK behind CHOLMOD (Debian's alternatives: OpenBLAS), called directly for the
-# separator's dense Schur complement (world/supernodal_halves.cpp).
+# separator's dense Schur complement (linalg/supernodal_halves.cpp).
 find_package(BLAS REQUIRED)
 find_package(LAPACK REQUIRED)

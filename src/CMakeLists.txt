@@ -5,18 +5,23 @@ add_library(granpile_core STATIC
   granpile/contact/pair_forces.cpp
   granpile/neighbor/verlet_list.cpp
   granpile/integrate/gear5.cpp
-  granpile/world/simulation.cpp
-  granpile/world/pile_energy.cpp
-  granpile/world/newton_relax.cpp
-  granpile/world/local_relax.cpp
-  granpile/world/sparse_cholesky.cpp
-  granpile/world/amd_ordering.cpp
-  granpile/world/fill_ordering.cpp
-  granpile/world/mirror_symmetry.cpp
-  granpile/world/supernodal_halves.cpp
-  granpile/world/single_supernodal.cpp
-  granpile/world/refined_solve.cpp
-  granpile/world/blas_setup.cpp
+  granpile/relax/pile_system.cpp
+  granpile/relax/relaxer.cpp
+  granpile/relax/md_relax.cpp
+  granpile/relax/fire_relax.cpp
+  granpile/relax/newton_direction.cpp
+  granpile/relax/simulation.cpp
+  granpile/energy/pile_energy.cpp
+  granpile/relax/newton_relax.cpp
+  granpile/relax/local_relax.cpp
+  granpile/linalg/sparse_cholesky.cpp
+  granpile/linalg/amd_ordering.cpp
+  granpile/linalg/fill_ordering.cpp
+  granpile/energy/mirror_symmetry.cpp
+  granpile/linalg/supernodal_halves.cpp
+  granpile/linalg/single_supernodal.cpp
+  granpile/linalg/refined_solve.cpp
+  granpile/linalg/blas_setup.cpp
   granpile/scenario/pile_builder.cpp
   granpile/scenario/scenario_schema.cpp
   granpile/scenario/scenario_parser.cpp

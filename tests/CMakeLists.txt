@@ -1,4 +1,5 @@
 add_executable(granpile_tests
+  unit/architecture_test.cpp
   unit/contact/contact_law_test.cpp
   unit/contact/area_law_test.cpp
   unit/shape/convex_polygon_test.cpp
@@ -11,10 +12,10 @@ add_executable(granpile_tests
   unit/scenario/fuzz_corpus_test.cpp
   unit/scenario/coarse_start_test.cpp
   unit/analysis/stress_test.cpp
-  unit/world/sparse_cholesky_test.cpp
-  unit/world/refined_solve_test.cpp
-  unit/world/amd_ordering_test.cpp
-  unit/world/mirror_symmetry_test.cpp
+  unit/linalg/sparse_cholesky_test.cpp
+  unit/linalg/refined_solve_test.cpp
+  unit/linalg/amd_ordering_test.cpp
+  unit/energy/mirror_symmetry_test.cpp
   physics/collision_test.cpp
   physics/resting_disk_test.cpp
   physics/paper_pile_test.cpp

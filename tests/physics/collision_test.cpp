@@ -5,7 +5,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "granpile/world/simulation.hpp"
+#include "granpile/relax/simulation.hpp"
 
 namespace granpile {
 namespace {

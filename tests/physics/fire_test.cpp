@@ -76,7 +76,7 @@ TEST(Fire, ContinuesBitForBitFromASavedState) {
       "[pile]\nL = 40\n[contact]\ne = 0.5\n[relax]\nmethod = \"fire\"\n", "fire.toml"));
   Simulation whole(plan.world, plan.settings);
   for (int s = 0; s < 150; ++s) whole.step();
-  const SimulationState saved = whole.state();
+  const RelaxState saved = whole.state();
   for (int s = 0; s < 150; ++s) whole.step();
 
   Simulation resumed(plan.world, plan.settings);

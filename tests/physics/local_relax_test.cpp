@@ -1,8 +1,8 @@
-// Newton's steps on a region of a pile (world/local_relax.hpp): H's principal block against the
+// Newton's steps on a region of a pile (relax/local_relax.hpp): H's principal block against the
 // whole H, the region balanced with every other grain where it was, and a pile pushed off its
 // static state and let go everywhere coming back to it.
 
-#include "granpile/world/local_relax.hpp"
+#include "granpile/relax/local_relax.hpp"
 
 #include <gtest/gtest.h>
 
@@ -10,10 +10,10 @@
 #include <string>
 #include <vector>
 
+#include "granpile/energy/pile_energy.hpp"
 #include "granpile/neighbor/verlet_list.hpp"
 #include "granpile/scenario/run_scenario.hpp"
 #include "granpile/scenario/scenario_parser.hpp"
-#include "granpile/world/pile_energy.hpp"
 
 namespace granpile {
 namespace {

@@ -18,11 +18,11 @@
 #include <vector>
 
 #include "granpile/core/parallel.hpp"
+#include "granpile/energy/mirror_symmetry.hpp"
+#include "granpile/energy/pile_energy.hpp"
 #include "granpile/neighbor/verlet_list.hpp"
 #include "granpile/scenario/run_scenario.hpp"
 #include "granpile/scenario/scenario_parser.hpp"
-#include "granpile/world/mirror_symmetry.hpp"
-#include "granpile/world/pile_energy.hpp"
 
 namespace granpile {
 namespace {
@@ -280,8 +280,9 @@ TEST_P(NewtonLaw, ReachesMdsStaticStateQuadraticallyAndAtAMinimum) {
       coarsePiles.push_back(c.bottomCount);
     }
     EXPECT_EQ(coarsePiles, start.coarsePiles) << label;
-    EXPECT_TRUE(nt.relax.minimumVerified) << label;
-    EXPECT_EQ(nt.relax.mirrorSymmetric, std::string(start.option) != "relax.mirror_symmetry=false")
+    EXPECT_TRUE(nt.relax.newton->minimumVerified) << label;
+    EXPECT_EQ(nt.relax.newton->mirrorSymmetric,
+              std::string(start.option) != "relax.mirror_symmetry=false")
         << label;
     EXPECT_LT(nt.relax.last.maxResidual, 1e-12) << label;
     EXPECT_EQ(contactSet(md), contactSet(nt)) << label;
@@ -300,7 +301,7 @@ TEST_P(NewtonLaw, ReachesMdsStaticStateQuadraticallyAndAtAMinimum) {
     // smallest overlap is 1e-4 of the median), and the order is then 1 + 1/2 (measured 1.62
     // from the coarse start, 1.97 from the lattice).
     const double least = GetParam() == "hertz" ? 1.45 : 1.8;
-    const std::vector<double>& r = nt.relax.newtonResiduals;
+    const std::vector<double>& r = nt.relax.newton->residuals;
     std::size_t last = r.size() - 1;
     while (last > 2 && r[last] < 1e-12) --last;
     const double order = std::log(r[last] / r[last - 1]) / std::log(r[last - 1] / r[last - 2]);
@@ -311,7 +312,7 @@ TEST_P(NewtonLaw, ReachesMdsStaticStateQuadraticallyAndAtAMinimum) {
   }
 }
 
-// The local steps near a few changed contacts (world/local_relax.hpp), which run in large piles
+// The local steps near a few changed contacts (relax/local_relax.hpp), which run in large piles
 // only, switched on for an L = 100 pile from the lattice: the same static state, still symmetric
 // and a minimum.
 TEST_P(NewtonLaw, StepsNearChangedContactsReachTheSameStaticState) {
@@ -319,21 +320,21 @@ TEST_P(NewtonLaw, StepsNearChangedContactsReachTheSameStaticState) {
                                          "relax.method=\"newton\"", "relax.coarse_start=false"};
   const RunOutcome plain = relaxPaperPile(GetParam(), options);
   RunPlan plan = planPaperPile(GetParam(), options);
-  plan.settings.newtonLocalMinGrains = 0;
+  plan.settings.newton.localMinGrains = 0;
   const RunOutcome local = runPlan(plan);
   ASSERT_TRUE(plain.relax.converged()) << plain.relax.reason;
   ASSERT_TRUE(local.relax.converged()) << local.relax.reason;
-  EXPECT_EQ(plain.relax.localIterations, 0);
-  EXPECT_GT(local.relax.localIterations, 0);
-  EXPECT_TRUE(local.relax.minimumVerified);
-  EXPECT_TRUE(local.relax.mirrorSymmetric);
+  EXPECT_EQ(plain.relax.newton->localIterations, 0);
+  EXPECT_GT(local.relax.newton->localIterations, 0);
+  EXPECT_TRUE(local.relax.newton->minimumVerified);
+  EXPECT_TRUE(local.relax.newton->mirrorSymmetric);
   EXPECT_LT(local.relax.last.maxResidual, 1e-12);
   EXPECT_EQ(contactSet(plain), contactSet(local));
   EXPECT_LT(largestShift(plain, local), 1e-15);  // m, against overlaps of about 1e-7 m
 }
 
 // The directions from single-precision factors refined by conjugate gradients
-// (RelaxSettings::newtonSingleMinUnknowns, for large piles only) switched on for an L = 100 pile
+// (NewtonSettings::singleMinUnknowns, for large piles only) switched on for an L = 100 pile
 // from the lattice: the same static state as with CHOLMOD's double-precision factors, a minimum
 // checked in double precision.
 TEST_P(NewtonLaw, SinglePrecisionFactorsReachTheSameStaticState) {
@@ -342,12 +343,13 @@ TEST_P(NewtonLaw, SinglePrecisionFactorsReachTheSameStaticState) {
                                          "relax.factorisation=\"supernodal\""};
   const RunOutcome plain = relaxPaperPile(GetParam(), options);
   RunPlan plan = planPaperPile(GetParam(), options);
-  plan.settings.newtonSingleMinUnknowns = 0;
+  plan.settings.newton.singleMinUnknowns = 0;
   const RunOutcome single = runPlan(plan);
   ASSERT_TRUE(plain.relax.converged()) << plain.relax.reason;
   ASSERT_TRUE(single.relax.converged()) << single.relax.reason;
-  EXPECT_GT(single.relax.cgIterations, plain.relax.cgIterations);  // the refinements
-  EXPECT_TRUE(single.relax.minimumVerified);
+  EXPECT_GT(single.relax.newton->cgIterations,
+            plain.relax.newton->cgIterations);  // the refinements
+  EXPECT_TRUE(single.relax.newton->minimumVerified);
   EXPECT_LT(single.relax.last.maxResidual, 1e-12);
   EXPECT_EQ(contactSet(plain), contactSet(single));
   EXPECT_LT(largestShift(plain, single), 1e-15);  // m, against overlaps of about 1e-7 m
@@ -383,7 +385,7 @@ RelaxSettings smallNewtonSettings() {
 }
 
 // With either factorisation, which must each see the saddle's negative curvature.
-class NewtonSaddle : public testing::TestWithParam<CholeskyKind> {};
+class NewtonSaddle : public testing::TestWithParam<Factorisation> {};
 
 // The balanced disk is in equilibrium, but a saddle of the energy: rolling sideways lowers it,
 // and it rolls about 7 degrees down the fixed disk onto one of the two at (+-d, d/2). The system is
@@ -393,15 +395,15 @@ TEST_P(NewtonSaddle, LeavesASaddleForAMinimum) {
   const double d = kDiameter;
   for (const bool mirror : {true, false}) {
     RelaxSettings settings = smallNewtonSettings();
-    settings.cholesky = GetParam();
-    settings.newtonMirror = mirror;
+    settings.newton.factorisation = GetParam();
+    settings.newton.mirror = mirror;
     Simulation sim(balancedDisk(0.5 * d), settings);
     const double before = sim.world().particles.position[3].z;
     const RelaxResult result = sim.relax();
     ASSERT_TRUE(result.converged()) << result.reason;
-    EXPECT_TRUE(result.minimumVerified) << mirror;
-    EXPECT_GE(result.negativeCurvatureEscapes, 1) << mirror;
-    EXPECT_FALSE(result.mirrorSymmetric) << mirror;  // it left the symmetric states
+    EXPECT_TRUE(result.newton->minimumVerified) << mirror;
+    EXPECT_GE(result.newton->negativeCurvatureEscapes, 1) << mirror;
+    EXPECT_FALSE(result.newton->mirrorSymmetric) << mirror;  // it left the symmetric states
     const Vec2 x = sim.world().particles.position[3];
     EXPECT_GT(std::abs(x.x), 0.1 * d) << mirror;  // it rolled onto a neighbour (sin 7.4 deg)
     EXPECT_LT(std::abs(x.x), 0.15 * d) << mirror;
@@ -411,10 +413,10 @@ TEST_P(NewtonSaddle, LeavesASaddleForAMinimum) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Factorisations, NewtonSaddle,
-                         testing::Values(CholeskyKind::Simplicial, CholeskyKind::Supernodal),
-                         [](const testing::TestParamInfo<CholeskyKind>& kind) {
-                           return kind.param == CholeskyKind::Simplicial ? "simplicial"
-                                                                         : "supernodal";
+                         testing::Values(Factorisation::Simplicial, Factorisation::Supernodal),
+                         [](const testing::TestParamInfo<Factorisation>& kind) {
+                           return kind.param == Factorisation::Simplicial ? "simplicial"
+                                                                          : "supernodal";
                          });
 
 // The balanced disk again, now between two fixed disks at its height that it touches at zero
@@ -441,8 +443,8 @@ TEST(NewtonEscape, EndsAtOnceWhereNoStepAlongTheNegativeCurvatureLowersTheEnergy
   const RelaxResult result = sim.relax();
   EXPECT_EQ(result.ending, RelaxEnding::Aborted);
   EXPECT_NE(result.reason.find("not a verified minimum"), std::string::npos) << result.reason;
-  EXPECT_FALSE(result.minimumVerified);
-  EXPECT_EQ(result.negativeCurvatureEscapes, 1);
+  EXPECT_FALSE(result.newton->minimumVerified);
+  EXPECT_EQ(result.newton->negativeCurvatureEscapes, 1);
   EXPECT_LT(result.last.maxResidual, settings.residual);
   EXPECT_EQ(sim.world().particles.position[3].x, 0.0);  // still balanced
   EXPECT_EQ(sim.contacts().size(), 1u);
@@ -460,11 +462,12 @@ TEST(NewtonCheckpoint, ResumesFromTheIterateItStoppedAt) {
   const RunOutcome stopped =
       runPlan(plan, [](const StateCheck& c, const Simulation&) { return c.step < 2; });
   ASSERT_EQ(stopped.relax.ending, RelaxEnding::Stopped);
-  EXPECT_EQ(stopped.finalState.gear[0], stopped.particles.position);
-  EXPECT_NE(stopped.finalState.gear[0], plan.world.particles.position);
+  const auto& iterate = std::get<NewtonState>(stopped.finalState.method).position;
+  EXPECT_EQ(iterate, stopped.particles.position);
+  EXPECT_NE(iterate, plan.world.particles.position);
   const RunOutcome resumed = runPlan(plan, {}, &stopped.finalState);
   ASSERT_EQ(resumed.relax.ending, RelaxEnding::Static);
-  EXPECT_TRUE(resumed.relax.minimumVerified);
+  EXPECT_TRUE(resumed.relax.newton->minimumVerified);
   EXPECT_LT(resumed.relax.last.step - 2, whole.relax.last.step);
   EXPECT_EQ(contactSet(resumed), contactSet(whole));
   EXPECT_LT(largestShift(resumed, whole), 1e-9 * plan.pile.diameter);
@@ -488,7 +491,8 @@ TEST(NewtonHeld, ClosesTheGapsWhereAnEstimateExpectsContacts) {
   settings.residual = 1e-10;
   settings.skin = 0.5 * r;
   settings.maxSteps = 200;
-  settings.newtonFromLattice = false;
+  NewtonStart newtonStart;
+  newtonStart.fromLattice = false;
   double delta = m * g / (std::sqrt(3.0) * k);
   for (int n = 0; n < 20; ++n) {
     delta = m * g / (2.0 * k * std::sqrt(1.0 - std::pow(r / (2.0 * r - delta), 2)));
@@ -496,21 +500,21 @@ TEST(NewtonHeld, ClosesTheGapsWhereAnEstimateExpectsContacts) {
   const double height = std::sqrt(std::pow(2.0 * r - delta, 2) - r * r);
   std::vector<double> afterFirstStep;
   for (const bool expectContacts : {false, true}) {
-    if (expectContacts) settings.newtonClosedAtStart = {{0, 2}, {1, 2}};
-    Simulation sim(world, settings);
+    if (expectContacts) newtonStart.closedAtStart = {{0, 2}, {1, 2}};
+    Simulation sim(world, settings, newtonStart);
     const RelaxResult result = sim.relax();
     ASSERT_TRUE(result.converged()) << result.reason;
-    EXPECT_TRUE(result.minimumVerified);
+    EXPECT_TRUE(result.newton->minimumVerified);
     const Vec2 x = sim.world().particles.position[2];
     EXPECT_NEAR(x.x, 0.0, 1e-12 * r);
     EXPECT_NEAR(x.z, height, 1e-9 * delta);
     ASSERT_EQ(sim.contacts().size(), 2u);
-    EXPECT_EQ(result.heldAtStart, expectContacts);
-    ASSERT_GE(result.newtonResiduals.size(), 2u);
-    afterFirstStep.push_back(result.newtonResiduals[1]);
+    EXPECT_EQ(result.newton->heldAtStart, expectContacts);
+    ASSERT_GE(result.newton->residuals.size(), 2u);
+    afterFirstStep.push_back(result.newton->residuals[1]);
     std::printf("%s: %ld Newton iterations, residual %.2e after the first\n",
                 expectContacts ? "holding the expected contacts" : "from the gap", result.last.step,
-                result.newtonResiduals[1]);
+                result.newton->residuals[1]);
   }
   // Measured 0.47 from the gap, 8.9e-3 holding: the held step is linear in the displacement,
   // which turns the contact normals by about (gap + delta) / r = 2.6 %.

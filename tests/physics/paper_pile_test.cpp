@@ -116,8 +116,8 @@ long stepsToStatic(const std::vector<std::string>& overrides) {
 TEST(AutomaticDamping, BeatsAFixedDampingTenTimesTooHighOrTooLow) {
   const std::vector<std::string> pile = {"pile.L=40"};
   const RunPlan plan = planRun(parseScenarioText("[pile]\nL = 40\n[contact]\ne = 0.5\n", "x"));
-  ASSERT_TRUE(plan.settings.adaptiveDamping);
-  const double gamma = plan.settings.globalDamping;
+  ASSERT_TRUE(plan.settings.md.adaptiveDamping);
+  const double gamma = plan.settings.md.globalDamping;
   const long automatic = stepsToStatic(pile);
   for (double factor : {0.1, 10.0}) {
     std::vector<std::string> fixed = pile;
@@ -140,7 +140,7 @@ TEST(AutomaticDamping, ARunStoppedAfterTheDampingChangedResumesBitForBitFromItsC
   ASSERT_TRUE(full.converged());
   const long cut = full.last.step / 2 / r.checkEvery * r.checkEvery;
   ASSERT_GT(static_cast<double>(cut),
-            r.rampTime / r.dt + 3.0 * static_cast<double>(r.dampingWindow));
+            r.md.rampTime / r.dt + 3.0 * static_cast<double>(r.md.dampingWindow));
 
   Simulation stopped(plan.world, r);
   stopped.relax([&](const StateCheck& c) { return c.step < cut; });
@@ -148,10 +148,11 @@ TEST(AutomaticDamping, ARunStoppedAfterTheDampingChangedResumesBitForBitFromItsC
   const std::filesystem::path file =
       std::filesystem::path(testing::TempDir()) / "adaptive-damping.gpck";
   writeCheckpoint(file, Checkpoint{"x", "", {}, stopped.state()});
-  const SimulationState saved = readCheckpoint(file).state;
+  const RelaxState saved = readCheckpoint(file).state;
   std::filesystem::remove(file);
-  EXPECT_NE(saved.damping.gamma, r.globalDamping);
-  EXPECT_GE(saved.damping.measuredAt, 0);
+  const DampingState& damping = std::get<MdState>(saved.method).damping;
+  EXPECT_NE(damping.gamma, r.md.globalDamping);
+  EXPECT_GE(damping.measuredAt, 0);
 
   Simulation resumed(plan.world, r);
   resumed.restore(saved);
@@ -169,14 +170,14 @@ TEST(DerivedKeRisingWindow, CoversAPeriodOfTheSlowestModeAndAtLeastFiftyChecks) 
     const RelaxSettings& r = plan.settings;
     const double periodChecks = 2.0 * std::numbers::pi / plan.derived.slowestFrequency /
                                 (static_cast<double>(r.checkEvery) * r.dt);
-    EXPECT_GE(r.abortKeRisingChecks, 50) << size;
-    EXPECT_GE(static_cast<double>(r.abortKeRisingChecks), periodChecks) << size;
-    EXPECT_LE(static_cast<double>(r.abortKeRisingChecks), std::max(50.0, periodChecks + 1.0))
+    EXPECT_GE(r.md.abortKeRisingChecks, 50) << size;
+    EXPECT_GE(static_cast<double>(r.md.abortKeRisingChecks), periodChecks) << size;
+    EXPECT_LE(static_cast<double>(r.md.abortKeRisingChecks), std::max(50.0, periodChecks + 1.0))
         << size;
   }
   const RunPlan given = planRun(
       parseScenarioText("[pile]\nL = 1000\n[relax]\nabort_ke_rising_checks = 7\n", "pile.toml"));
-  EXPECT_EQ(given.settings.abortKeRisingChecks, 7);
+  EXPECT_EQ(given.settings.md.abortKeRisingChecks, 7);
 }
 
 }  // namespace

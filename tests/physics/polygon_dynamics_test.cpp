@@ -7,9 +7,9 @@
 #include <cmath>
 #include <numbers>
 
+#include "granpile/relax/simulation.hpp"
 #include "granpile/scenario/run_scenario.hpp"
 #include "granpile/scenario/scenario_parser.hpp"
-#include "granpile/world/simulation.hpp"
 
 namespace granpile {
 namespace {
@@ -147,15 +147,15 @@ Settled settle(double tilt) {
   world.gravity = 9.81;
   RelaxSettings settings;
   settings.dt = 2e-7;
-  settings.globalDamping = 2e3;
-  settings.rampTime = 1e-3;
+  settings.md.globalDamping = 2e3;
+  settings.md.rampTime = 1e-3;
   settings.residual = 1e-10;
-  settings.keOverPe = 1e-18;
+  settings.md.keOverPe = 1e-18;
   settings.skin = 0.1 * kRadius;
   settings.maxSteps = 3000000;
   // The fall, and the overdamped turn back of a grain that lands on a corner, are slow and
   // speed up at first.
-  settings.abortKeRisingChecks = 100000;
+  settings.md.abortKeRisingChecks = 100000;
   Simulation sim(world, settings);
   Settled s{sim.relax(), {}, sim.contacts()};
   s.particles = sim.world().particles;
@@ -191,7 +191,7 @@ RunPlan polygonPile(int bottomCount) {
 // Also advance(n), whose corrector and next predictor share one loop, against n single steps.
 TEST(PolygonPileSteps, OneAndTwoThreadsARestoredStateAndFusedStepsAgreeBitForBit) {
   const RunPlan plan = polygonPile(160);
-  const auto run = [&](int threads, const SimulationState* from, int steps, bool fused) {
+  const auto run = [&](int threads, const RelaxState* from, int steps, bool fused) {
     omp_set_num_threads(threads);
     Simulation sim(plan.world, plan.settings);
     if (from != nullptr) sim.restore(*from);
@@ -209,9 +209,9 @@ TEST(PolygonPileSteps, OneAndTwoThreadsARestoredStateAndFusedStepsAgreeBitForBit
   const auto [resumed, resumedState] = run(1, &halfState, 100, false);
   const auto [fused, fusedState] = run(2, nullptr, 200, true);
   omp_set_num_threads(saved);
-  ASSERT_GT(oneState.pairs.size(), 8192u);
-  EXPECT_EQ(oneState.gear, fusedState.gear);
-  EXPECT_EQ(oneState.spin, fusedState.spin);
+  ASSERT_GT(oneState.neighbors.pairs.size(), 8192u);
+  EXPECT_EQ(std::get<MdState>(oneState.method).gear, std::get<MdState>(fusedState.method).gear);
+  EXPECT_EQ(std::get<MdState>(oneState.method).spin, std::get<MdState>(fusedState.method).spin);
   for (const ParticleStore* p : {&two, &resumed, &fused}) {
     EXPECT_EQ(one.position, p->position);
     EXPECT_EQ(one.angle, p->angle);

@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "granpile/world/simulation.hpp"
+#include "granpile/relax/simulation.hpp"
 
 namespace granpile {
 namespace {
@@ -18,10 +18,10 @@ double restingOverlap(const ContactLaw& law, double mass, double g) {
   world.gravity = g;
   RelaxSettings settings;
   settings.dt = 2e-7;
-  settings.globalDamping = 5e3;
-  settings.rampTime = 1e-3;
+  settings.md.globalDamping = 5e3;
+  settings.md.rampTime = 1e-3;
   settings.residual = 1e-8;  // round-off floor is about 1e-10 here
-  settings.keOverPe = 1e-20;
+  settings.md.keOverPe = 1e-20;
   settings.skin = 0.1 * r;
   Simulation sim(world, settings);
   const RelaxResult result = sim.relax();
@@ -57,12 +57,12 @@ TEST(RestingDisk, AdaptiveDampingSettlesAtItsFactorOfTheContactFrequency) {
     world.gravity = 9.81;
     RelaxSettings settings;
     settings.dt = 2e-7;
-    settings.globalDamping = start;
-    settings.adaptiveDamping = true;
-    settings.dampingWindow = 100;  // 0.7 rad of the mode
-    settings.rampTime = 1e-3;
+    settings.md.globalDamping = start;
+    settings.md.adaptiveDamping = true;
+    settings.md.dampingWindow = 100;  // 0.7 rad of the mode
+    settings.md.rampTime = 1e-3;
     settings.residual = 1e-8;
-    settings.keOverPe = 1e-20;
+    settings.md.keOverPe = 1e-20;
     settings.skin = 0.1 * r;
     Simulation sim(world, settings);
     const RelaxResult result = sim.relax();

@@ -11,7 +11,7 @@
 
 #include "granpile/analysis/stress.hpp"
 #include "granpile/contact/contact.hpp"
-#include "granpile/core/particle_store.hpp"
+#include "granpile/particles/particle_store.hpp"
 
 namespace granpile {
 

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "granpile/contact/contact.hpp"
-#include "granpile/core/particle_store.hpp"
+#include "granpile/particles/particle_store.hpp"
 
 namespace granpile {
 

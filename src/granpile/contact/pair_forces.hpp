@@ -23,7 +23,7 @@
 #include "granpile/contact/contact_law.hpp"
 #include "granpile/core/index_pair.hpp"
 #include "granpile/core/pair_blocks.hpp"
-#include "granpile/core/particle_store.hpp"
+#include "granpile/particles/particle_store.hpp"
 #include "granpile/shape/polygon_overlap.hpp"
 
 namespace granpile {

@@ -28,15 +28,6 @@ void BasicGear5<T>::setDerivative(int k, std::size_t i, T value) {
 }
 
 template <class T>
-void BasicGear5<T>::setPositionAndVelocity(std::span<const T> position,
-                                           std::span<const T> velocity) {
-  for (std::size_t i = 0; i < r_[0].size(); ++i) {
-    r_[0][i] = position[i];
-    r_[1][i] = dt_ * velocity[i];
-  }
-}
-
-template <class T>
 void BasicGear5<T>::restore(const std::array<std::vector<T>, 6>& scaled, std::span<T> position,
                             std::span<T> velocity) {
   r_ = scaled;

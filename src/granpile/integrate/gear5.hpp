@@ -20,6 +20,12 @@
 
 namespace granpile {
 
+/// Largest omega*dt accepted for the stiffest mode. Gear5 with the velocity-dependent
+/// coefficients is only weakly stable on an undamped oscillator: its amplitude grows by less
+/// than 0.3 % per period at omega dt = 0.5 but by 2.4 % at 0.7 and explodes beyond 0.8
+/// (tests/unit/integrate/gear5_test.cpp measures this).
+inline constexpr double kGearStabilityLimit = 0.5;
+
 /// Gear's six-value predictor-corrector for values of type T (Vec2 or double).
 template <class T>
 class BasicGear5 {
@@ -59,9 +65,6 @@ class BasicGear5 {
 
   /// The time step, s.
   double dt() const { return dt_; }
-  /// Sets r0 and r1 from a position and velocity computed elsewhere (FIRE keeps its state here,
-  /// so that checkpoints serve both methods); r2..r5 are left as they are.
-  void setPositionAndVelocity(std::span<const T> position, std::span<const T> velocity);
   /// Sets r0..r5 (from a checkpoint) and writes the position and velocity they imply.
   void restore(const std::array<std::vector<T>, 6>& scaled, std::span<T> position,
                std::span<T> velocity);

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <iterator>
 #include <type_traits>
+#include <variant>
 
 #include "granpile/core/errors.hpp"
 #include "granpile/io/atomic_file.hpp"
@@ -70,6 +71,9 @@ class Reader {
     return v;
   }
   bool done() const { return at_ == bytes_.size(); }
+  [[noreturn]] void fail(std::string_view what) const {
+    throw InputError(fmt::format("{}: corrupt checkpoint ({})", path_, what));
+  }
 
  private:
   std::size_t count(std::size_t elementSize) {
@@ -83,13 +87,95 @@ class Reader {
     at_ += n;
     return p;
   }
-  [[noreturn]] void fail(std::string_view what) const {
-    throw InputError(fmt::format("{}: corrupt checkpoint ({})", path_, what));
-  }
   std::string_view bytes_;
   std::size_t at_ = 0;
   const std::string& path_;
 };
+
+// The method's part of a state: a tag, then its fields.
+enum class MethodTag : std::uint8_t { Md = 0, Fire = 1, Newton = 2 };
+
+void putMethod(Writer& w, const MdState& md) {
+  w.put(MethodTag::Md);
+  for (const auto& r : md.gear) w.put(r);
+  for (const auto& r : md.spin) w.put(r);
+  w.put<std::int64_t>(md.keRisingChecks);
+  w.put(md.previousKineticEnergy);
+  const DampingState& d = md.damping;
+  w.put(d.gamma);
+  w.put<std::int64_t>(d.measuredAt);
+  w.put(d.position);
+  w.put(d.force);
+  w.put(d.angle);
+  w.put(d.torque);
+}
+void putMethod(Writer& w, const FireState& fire) {
+  w.put(MethodTag::Fire);
+  w.put(fire.position);
+  w.put(fire.velocity);
+  w.put(fire.angle);
+  w.put(fire.angularVelocity);
+  w.put(fire.parameters);
+}
+void putMethod(Writer& w, const NewtonState& newton) {
+  w.put(MethodTag::Newton);
+  w.put(newton.position);
+}
+
+void putState(Writer& w, const RelaxState& s) {
+  w.put<std::int64_t>(s.step);
+  w.put(s.neighbors.pairs);
+  w.put(s.neighbors.builtAt);
+  w.put<std::int64_t>(s.neighbors.builds);
+  std::visit([&](const auto& method) { putMethod(w, method); }, s.method);
+}
+
+MdState getMd(Reader& r) {
+  MdState md;
+  for (auto& g : md.gear) g = r.getVector<Vec2>();
+  for (auto& a : md.spin) a = r.getVector<double>();
+  md.keRisingChecks = r.get<std::int64_t>();
+  md.previousKineticEnergy = r.get<double>();
+  DampingState& d = md.damping;
+  d.gamma = r.get<double>();
+  d.measuredAt = r.get<std::int64_t>();
+  d.position = r.getVector<Vec2>();
+  d.force = r.getVector<Vec2>();
+  d.angle = r.getVector<double>();
+  d.torque = r.getVector<double>();
+  return md;
+}
+FireState getFire(Reader& r) {
+  FireState fire;
+  fire.position = r.getVector<Vec2>();
+  fire.velocity = r.getVector<Vec2>();
+  fire.angle = r.getVector<double>();
+  fire.angularVelocity = r.getVector<double>();
+  fire.parameters = r.get<FireParameters>();
+  return fire;
+}
+
+RelaxState getState(Reader& r) {
+  RelaxState s;
+  s.step = r.get<std::int64_t>();
+  s.neighbors.pairs = r.getVector<IndexPair>();
+  s.neighbors.builtAt = r.getVector<Vec2>();
+  s.neighbors.builds = r.get<std::int64_t>();
+  switch (r.get<MethodTag>()) {
+    case MethodTag::Md:
+      s.method = getMd(r);
+      break;
+    case MethodTag::Fire:
+      s.method = getFire(r);
+      break;
+    case MethodTag::Newton:
+      s.method = NewtonState{r.getVector<Vec2>()};
+      break;
+    default:
+      r.fail("an unknown relaxation method");
+  }
+  return s;
+}
 
 }  // namespace
 
@@ -99,22 +185,7 @@ void writeCheckpoint(const std::filesystem::path& path, const Checkpoint& c) {
   payload.put(c.scenarioText);
   payload.put<std::uint64_t>(c.overrides.size());
   for (const auto& o : c.overrides) payload.put(o);
-  const SimulationState& s = c.state;
-  payload.put<std::int64_t>(s.step);
-  for (const auto& r : s.gear) payload.put(r);
-  for (const auto& r : s.spin) payload.put(r);
-  payload.put(s.pairs);
-  payload.put(s.listBuiltAt);
-  payload.put<std::int64_t>(s.listBuilds);
-  payload.put<std::int64_t>(s.keRisingChecks);
-  payload.put(s.previousKineticEnergy);
-  payload.put(s.fire);
-  payload.put(s.damping.gamma);
-  payload.put<std::int64_t>(s.damping.measuredAt);
-  payload.put(s.damping.position);
-  payload.put(s.damping.force);
-  payload.put(s.damping.angle);
-  payload.put(s.damping.torque);
+  putState(payload, c.state);
 
   Writer file;
   file.bytes().append(kMagic, sizeof(kMagic));
@@ -156,22 +227,7 @@ Checkpoint readCheckpoint(const std::filesystem::path& path) {
   const auto overrides = r.get<std::uint64_t>();
   for (std::uint64_t k = 0; k < overrides && k < payload.size(); ++k)
     c.overrides.push_back(r.getString());
-  SimulationState& s = c.state;
-  s.step = r.get<std::int64_t>();
-  for (auto& g : s.gear) g = r.getVector<Vec2>();
-  for (auto& a : s.spin) a = r.getVector<double>();
-  s.pairs = r.getVector<IndexPair>();
-  s.listBuiltAt = r.getVector<Vec2>();
-  s.listBuilds = r.get<std::int64_t>();
-  s.keRisingChecks = r.get<std::int64_t>();
-  s.previousKineticEnergy = r.get<double>();
-  s.fire = r.get<FireState>();
-  s.damping.gamma = r.get<double>();
-  s.damping.measuredAt = r.get<std::int64_t>();
-  s.damping.position = r.getVector<Vec2>();
-  s.damping.force = r.getVector<Vec2>();
-  s.damping.angle = r.getVector<double>();
-  s.damping.torque = r.getVector<double>();
+  c.state = getState(r);
   if (!r.done()) throw InputError(fmt::format("{}: corrupt checkpoint (trailing bytes)", name));
   return c;
 }

@@ -12,19 +12,19 @@
 #include <string>
 #include <vector>
 
-#include "granpile/world/simulation.hpp"
+#include "granpile/relax/relax_state.hpp"
 
 namespace granpile {
 
 /// The checkpoint format this granpile reads and writes.
-inline constexpr std::uint32_t kCheckpointVersion = 4;  // 2: FIRE's state; 3: angles; 4: damping
+inline constexpr std::uint32_t kCheckpointVersion = 5;  // 5: each method's own state
 
 /// What a checkpoint holds.
 struct Checkpoint {
   std::string scenarioSource;          ///< the scenario's name in messages (its path)
   std::string scenarioText;            ///< the scenario file's text
   std::vector<std::string> overrides;  ///< --set overrides, in order
-  SimulationState state;               ///< the evolving state
+  RelaxState state;                    ///< the evolving state
 };
 
 /// Writes `checkpoint` to `path` atomically.

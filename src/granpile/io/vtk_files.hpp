@@ -8,8 +8,8 @@
 
 #include "granpile/analysis/pile_analysis.hpp"
 #include "granpile/contact/contact.hpp"
-#include "granpile/core/particle_store.hpp"
 #include "granpile/io/text_stream.hpp"
+#include "granpile/particles/particle_store.hpp"
 
 namespace granpile {
 

@@ -11,7 +11,7 @@
 
 #include "granpile/core/index_pair.hpp"
 #include "granpile/core/pair_blocks.hpp"
-#include "granpile/core/particle_store.hpp"
+#include "granpile/particles/particle_store.hpp"
 
 namespace granpile {
 

@@ -95,7 +95,7 @@ std::vector<IndexPair> closedCounterparts(const std::vector<Vec2>& fine, const P
       if (counterpartClosed) expected.push_back({i, j});
     });
   }
-  expected.shrink_to_fit();  // 4.2 million pairs at L = 3000, kept until Newton's first step
+  expected.shrink_to_fit();  // kept until Newton's first step
   return expected;
 }
 
@@ -121,29 +121,29 @@ std::vector<CoarsePileSolve> startFrom(RunPlan& plan, const CoarseCheck& onCheck
       std::min(kMaxCoarseOverlap, s * s * plan.derived.designOverlap / plan.pile.diameter);
   RunPlan coarse = planRun(spec);
   coarse.settings.residual = std::max(coarse.settings.residual, kCoarseResidual);
-  coarse.settings.newtonVerifyMinimum = checkMinimum;
-  coarse.settings.newtonLocalMinGrains = plan.settings.newtonLocalMinGrains;
+  coarse.settings.newton.verifyMinimum = checkMinimum;
+  coarse.settings.newton.localMinGrains = plan.settings.newton.localMinGrains;
   const std::vector<Vec2> lattice = coarse.world.particles.position;  // before its own start
   std::vector<CoarsePileSolve> solves = startFrom(coarse, onCheck, false);
 
   const auto start = std::chrono::steady_clock::now();
-  Simulation sim(coarse.world, coarse.settings);
+  Simulation sim(coarse.world, coarse.settings, coarse.newtonStart);
   const RelaxResult relaxed =
       sim.relax([&](const StateCheck& c) { return !onCheck || onCheck(coarseL, c); });
   CoarsePileSolve& solve = solves.emplace_back();
   solve.bottomCount = coarseL;
   solve.maxOverlap = spec.contact.maxOverlap;
   solve.iterations = relaxed.last.step;
-  solve.factorisations = relaxed.factorisations;
+  solve.factorisations = relaxed.newton->factorisations;
   solve.converged = relaxed.converged();
-  solve.heldAtStart = relaxed.heldAtStart;
-  solve.minimumVerified = relaxed.minimumVerified;
-  solve.mirrorSymmetric = relaxed.mirrorSymmetric;
+  solve.heldAtStart = relaxed.newton->heldAtStart;
+  solve.minimumVerified = relaxed.newton->minimumVerified;
+  solve.mirrorSymmetric = relaxed.newton->mirrorSymmetric;
   // A static state that is not a verified minimum (a saddle that no step along its negative
   // curvature left) still shows where pile L's contacts are: pile L checks its own minimum.
   const bool isStatic =
-      relaxed.converged() || (!relaxed.newtonResiduals.empty() &&
-                              relaxed.newtonResiduals.back() < coarse.settings.residual);
+      relaxed.converged() || (!relaxed.newton->residuals.empty() &&
+                              relaxed.newton->residuals.back() < coarse.settings.residual);
   if (isStatic) {
     std::vector<Vec2> u(lattice.size());
     for (std::size_t i = 0; i < u.size(); ++i) {
@@ -165,7 +165,7 @@ std::vector<CoarsePileSolve> startFrom(RunPlan& plan, const CoarseCheck& onCheck
     std::vector<Vec2> shift(p.size());
     parallelTasks(2, [&](int task) {
       if (task == 0) {
-        plan.settings.newtonClosedAtStart =
+        plan.newtonStart.closedAtStart =
             closedCounterparts(p.position, p, lattice, pairs, closed, s, d0);
         return;
       }
@@ -176,7 +176,7 @@ std::vector<CoarsePileSolve> startFrom(RunPlan& plan, const CoarseCheck& onCheck
       }
     });
     for (std::size_t i = 0; i < p.size(); ++i) p.position[i] += shift[i];
-    plan.settings.newtonFromLattice = false;
+    plan.newtonStart.fromLattice = false;
   }
   solve.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return solves;

@@ -12,7 +12,7 @@
 /// each smaller pile takes s^2 times the design overlap of the pile above it, up to
 /// 1e-2 d0, so that its open regions are those of pile L.
 ///
-/// Pile L/2 ends at a verified minimum, as pile L does (world/newton_relax.cpp): pile L never
+/// Pile L/2 ends at a verified minimum, as pile L does (relax/newton_relax.cpp): pile L never
 /// starts from a saddle. The piles below it skip that check and its saddle escapes, since their
 /// states only start the next smaller pile (at L = 3000 the escapes and re-convergences of piles
 /// 375 to 1500 had been about 150 of the 267 s of the smaller piles: docs/performance.md).
@@ -24,8 +24,8 @@
 #include <functional>
 #include <vector>
 
+#include "granpile/relax/simulation.hpp"
 #include "granpile/scenario/run_plan.hpp"
-#include "granpile/world/simulation.hpp"
 
 namespace granpile {
 
@@ -50,9 +50,9 @@ struct CoarsePileSolve {
 using CoarseCheck = std::function<bool(int bottomCount, const StateCheck&)>;
 
 /// For a Newton disk pile with relax.coarse_start and L/2 >= kSmallestCoarsePile: moves
-/// plan.world's mobile particles to the estimate from pile L/2, marks the start as near static
-/// (newtonFromLattice off) and lists the contacts that pile L/2 predicts closed
-/// (newtonClosedAtStart). Returns the smaller piles solved, smallest first (empty when none was).
+/// plan.world's mobile particles to the estimate from pile L/2, and sets plan.newtonStart to
+/// that estimate with the contacts that pile L/2 predicts closed. Returns the smaller piles solved,
+/// smallest first (empty when none was).
 std::vector<CoarsePileSolve> startFromSmallerPile(RunPlan& plan, const CoarseCheck& onCheck = {});
 
 }  // namespace granpile

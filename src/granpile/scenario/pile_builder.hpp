@@ -15,7 +15,7 @@
 #include <cstdint>
 #include <optional>
 
-#include "granpile/core/particle_store.hpp"
+#include "granpile/particles/particle_store.hpp"
 #include "granpile/shape/convex_polygon.hpp"
 #include "granpile/shape/polygon_overlap.hpp"
 

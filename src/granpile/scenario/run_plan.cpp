@@ -8,7 +8,8 @@
 
 #include "granpile/contact/contact_law.hpp"
 #include "granpile/core/errors.hpp"
-#include "granpile/world/mirror_symmetry.hpp"
+#include "granpile/integrate/gear5.hpp"
+#include "granpile/scenario/scenario_schema.hpp"
 
 namespace granpile {
 namespace {
@@ -19,12 +20,7 @@ constexpr double kStepsPerContact = 50.0;       // dt = t_c / 50
 constexpr double kGlobalDampingPerOmega = 1.5;  // measured best on the L = 100 piles
 constexpr double kRampPeriods = 0.5;            // ramp over half a period pi/omega_1
 constexpr long kMinKeRisingChecks = 50;         // the KE-rising abort's least window
-// Newton factorises supernodally from here on. Whole runs on one thread (bench/static_sizes.sh,
-// docs/performance.md): at L = 100 (3 234 unknowns) Eigen's simplicial LDL^T took 0.033 s and
-// CHOLMOD's supernodal LL^T 0.044 s, at L = 200 (13 134) they tied, at L = 400 (52 934) the
-// supernodal one took 1.11 s against 1.74 s.
-constexpr std::size_t kSupernodalUnknowns = 10000;
-constexpr double kLatticeModeFactor = 6.0;  // omega_max^2 <= 6 k_lin/m on the lattice
+constexpr double kLatticeModeFactor = 6.0;      // omega_max^2 <= 6 k_lin/m on the lattice
 
 class Checker {
  public:
@@ -75,15 +71,7 @@ void checkConsistency(const ScenarioSpec& s, const Checker& c) {
            fmt::format("must be below 2 d0 = {} m, or a grain falls through the fixed row (got {})",
                        2.0 * s.pile.diameter, *s.pile.bottomSpacing));
   }
-  if (s.pile.shape != "disk" && s.pile.shape != "polygon") {
-    c.fail("pile.shape", fmt::format("must be \"disk\" or \"polygon\" (got \"{}\")", s.pile.shape));
-  }
-  if (s.pile.polygonSize != "circumscribed" && s.pile.polygonSize != "inscribed") {
-    c.fail(
-        "pile.polygon_size",
-        fmt::format("must be \"circumscribed\" or \"inscribed\" (got \"{}\")", s.pile.polygonSize));
-  }
-  const bool polygons = s.pile.shape == "polygon";
+  const bool polygons = s.pile.shape == PileShape::Polygon;
   if (polygons && s.contact.exponent != 1.0) {
     c.fail("contact.e", fmt::format("must be 1 (the overlap-area law) for pile.shape = "
                                     "\"polygon\" (got {})",
@@ -116,23 +104,13 @@ void checkConsistency(const ScenarioSpec& s, const Checker& c) {
            "contradicts another contact damping key: give only one of contact.damping, "
            "contact.viscosity, contact.restitution, contact.damping_ratio");
   }
-  if (s.relax.method != "md" && s.relax.method != "fire" && s.relax.method != "newton") {
-    c.fail("relax.method",
-           fmt::format("must be \"md\", \"fire\" or \"newton\" (got \"{}\")", s.relax.method));
-  }
-  if (s.relax.factorisation != "auto" && s.relax.factorisation != "simplicial" &&
-      s.relax.factorisation != "supernodal") {
-    c.fail("relax.factorisation",
-           fmt::format("must be \"auto\", \"simplicial\" or \"supernodal\" (got \"{}\")",
-                       s.relax.factorisation));
-  }
-  if (s.relax.method != "md" && c.given("gravity.ramp_time")) {
+  if (s.relax.method != RelaxMethod::Md && c.given("gravity.ramp_time")) {
     c.fail("gravity.ramp_time",
            fmt::format("has no meaning for relax.method = \"{}\", which minimises the energy "
                        "under full gravity",
-                       s.relax.method));
+                       choiceName("relax.method", s.relax.method)));
   }
-  if (s.relax.method == "newton" && s.pile.shape == "polygon") {
+  if (s.relax.method == RelaxMethod::Newton && polygons) {
     c.fail("relax.method",
            "= \"newton\" handles the disk laws (e = 0, 1/2) only; use \"md\" or "
            "\"fire\" for polygons");
@@ -144,41 +122,21 @@ void checkConsistency(const ScenarioSpec& s, const Checker& c) {
   }
 }
 
-}  // namespace
-
-RunPlan resolveRun(const ScenarioSpec& spec) {
-  const Checker check(spec);
-  checkConsistency(spec, check);
-
-  RunPlan plan;
-  plan.spec = spec;
-  const double d0 = spec.pile.diameter;
-  plan.pile = {spec.pile.bottomCount, d0, spec.pile.density, spec.pile.thickness.value_or(d0),
-               spec.pile.bottomSpacing.value_or(d0)};
-
-  if (spec.pile.shape == "polygon") {
-    plan.pile.polygon = PolygonGrain{
-        spec.pile.sides,
-        spec.pile.polygonSize == "inscribed" ? PolygonSize::Inscribed : PolygonSize::Circumscribed,
-        spec.pile.angleDegrees * std::numbers::pi / 180.0};
-    try {
-      checkPolygonLattice(plan.pile);
-    } catch (const InputError& error) {
-      check.fail(check.given("pile.angle") ? "pile.angle" : "pile.polygon_size", error.what());
-    }
-  }
-
-  DerivedParameters& d = plan.derived;
+// The contact law's constants, the contact time and the slowest mode (run_plan.hpp).
+DerivedParameters deriveParameters(const ScenarioSpec& spec, const Pile30Spec& pile,
+                                   const Checker& check) {
+  DerivedParameters d;
+  const double d0 = pile.diameter;
   const double e = spec.contact.exponent;
   const int layers = pileLayerCount(spec.pile.bottomCount);
-  d.mass = grainMass(plan.pile);
+  d.mass = grainMass(pile);
   const double weight = d.mass * spec.gravity.g;
   const double maxForce = (layers - 1) * weight / std::sqrt(3.0);
   // What the dashpot constant multiplies at the design overlap: c = mu_e delta^e for disks,
   // (eta/l) chord for polygons.
   double dashpotPerDamping = 0.0;
-  if (plan.pile.polygon) {
-    derivePolygonContact(spec, plan.pile, maxForce, d);
+  if (pile.polygon) {
+    derivePolygonContact(spec, pile, maxForce, d);
     if (d.designOverlap > 0.1 * d0) {
       check.fail("contact.modulus",
                  fmt::format("= {} N/m is too soft: the grains under the pile would be pressed "
@@ -188,9 +146,8 @@ RunPlan resolveRun(const ScenarioSpec& spec) {
     // k_lin = dF/d(delta) = (E/l) chord. A grain that turns can press a whole side flat on a
     // side, the stiffest contact the shape can make: k_lin takes the larger of the two, so
     // that dt stays stable whatever the grains turn to.
-    const ConvexPolygon shape = pileGrainShape(*plan.pile.polygon, d0);
-    const PolygonOverlap o =
-        latticeOverlap(*plan.pile.polygon, d0, kLoadDirection, d.designOverlap);
+    const ConvexPolygon shape = pileGrainShape(*pile.polygon, d0);
+    const PolygonOverlap o = latticeOverlap(*pile.polygon, d0, kLoadDirection, d.designOverlap);
     double chord = length(o.chord);
     for (std::size_t k = 0; k < shape.size(); ++k) {
       chord =
@@ -226,7 +183,54 @@ RunPlan resolveRun(const ScenarioSpec& spec) {
   d.slowestFrequency = std::numbers::pi / (2.0 * std::max(1, layers - 1)) *
                        std::sqrt(1.5 * d.linearStiffness / d.mass);
 
-  RelaxSettings& r = plan.settings;
+  return d;
+}
+
+// MD's damping, ramp and kinetic-energy monitor.
+MdSettings mdSettings(const ScenarioSpec& spec, const DerivedParameters& d, const RelaxSettings& r,
+                      const Checker& check) {
+  MdSettings md;
+  const bool isMd = spec.relax.method == RelaxMethod::Md;
+  md.globalDamping = spec.relax.globalDamping.value_or(kGlobalDampingPerOmega * d.slowestFrequency);
+  if (spec.relax.checkDt && md.globalDamping * r.dt > 0.5) {
+    check.fail("relax.global_damping",
+               fmt::format("= {:.4g} 1/s is too strong for dt = {:.4g} s: gamma dt must stay "
+                           "below 0.5",
+                           md.globalDamping, r.dt));
+  }
+  if (!isMd && spec.relax.adaptiveDamping.value_or(false)) {
+    check.fail("relax.adaptive_damping",
+               fmt::format("= true needs relax.method = \"md\" (\"{}\" has no global damping)",
+                           choiceName("relax.method", spec.relax.method)));
+  }
+  md.adaptiveDamping = isMd && spec.relax.adaptiveDamping.value_or(!spec.relax.globalDamping);
+  if (md.adaptiveDamping && md.globalDamping == 0.0) {
+    check.fail("relax.adaptive_damping",
+               "= true needs a positive relax.global_damping to start from (the damping stays "
+               "within 1/8 and 2 times its start, so 0 would stay 0); give one, or leave "
+               "relax.global_damping out");
+  }
+  // The adaptive damping measures every radian of the slowest mode.
+  md.dampingWindow = std::max(1L, std::lround(1.0 / (d.slowestFrequency * r.dt)));
+  md.rampTime = !isMd ? 0.0  // FIRE and Newton minimise the energy under full gravity
+                      : spec.gravity.rampTime.value_or(kRampPeriods * 2.0 * std::numbers::pi /
+                                                       d.slowestFrequency);
+  md.keOverPe = spec.relax.keOverPe;
+  // A damped pile's kinetic energy may rise for up to a period of its slowest mode without
+  // anything going wrong: only a longer rise means trouble.
+  const double slowestPeriodChecks =
+      2.0 * std::numbers::pi / d.slowestFrequency / (static_cast<double>(r.checkEvery) * r.dt);
+  md.abortKeRisingChecks = spec.relax.abortKeRisingChecks.value_or(
+      std::max(kMinKeRisingChecks, static_cast<long>(std::ceil(slowestPeriodChecks))));
+  return md;
+}
+
+// The relaxation's settings: the time step and its checks, then each method's own.
+RelaxSettings relaxSettings(const ScenarioSpec& spec, const DerivedParameters& d,
+                            const Checker& check) {
+  const double d0 = spec.pile.diameter;
+  RelaxSettings r;
+  r.method = spec.relax.method;
   r.dt = spec.relax.dt.value_or(d.contactTime / kStepsPerContact);
   const double omegaMax = std::sqrt(kLatticeModeFactor * d.linearStiffness / d.mass);
   if (spec.relax.checkDt && omegaMax * r.dt > kGearStabilityLimit) {
@@ -237,50 +241,41 @@ RunPlan resolveRun(const ScenarioSpec& spec) {
                            r.dt, omegaMax, kGearStabilityLimit / omegaMax,
                            d.contactTime / kStepsPerContact));
   }
-  r.globalDamping = spec.relax.globalDamping.value_or(kGlobalDampingPerOmega * d.slowestFrequency);
-  if (spec.relax.checkDt && r.globalDamping * r.dt > 0.5) {
-    check.fail("relax.global_damping",
-               fmt::format("= {:.4g} 1/s is too strong for dt = {:.4g} s: gamma dt must stay "
-                           "below 0.5",
-                           r.globalDamping, r.dt));
-  }
-  r.method = spec.relax.method == "fire"     ? RelaxMethod::Fire
-             : spec.relax.method == "newton" ? RelaxMethod::Newton
-                                             : RelaxMethod::Md;
-  if (r.method != RelaxMethod::Md && spec.relax.adaptiveDamping.value_or(false)) {
-    check.fail("relax.adaptive_damping",
-               fmt::format("= true needs relax.method = \"md\" (\"{}\" has no global damping)",
-                           spec.relax.method));
-  }
-  r.adaptiveDamping =
-      r.method == RelaxMethod::Md && spec.relax.adaptiveDamping.value_or(!spec.relax.globalDamping);
-  if (r.adaptiveDamping && r.globalDamping == 0.0) {
-    check.fail("relax.adaptive_damping",
-               "= true needs a positive relax.global_damping to start from (the damping stays "
-               "within 1/8 and 2 times its start, so 0 would stay 0); give one, or leave "
-               "relax.global_damping out");
-  }
-  // The adaptive damping measures every radian of the slowest mode.
-  r.dampingWindow = std::max(1L, std::lround(1.0 / (d.slowestFrequency * r.dt)));
-  r.rampTime = r.method != RelaxMethod::Md
-                   ? 0.0  // FIRE and Newton minimise the energy under full gravity
-                   : spec.gravity.rampTime.value_or(kRampPeriods * 2.0 * std::numbers::pi /
-                                                    d.slowestFrequency);
-  r.keOverPe = spec.relax.keOverPe;
   r.residual = spec.relax.residual;
   r.maxSteps = spec.relax.maxSteps;
   r.checkEvery = spec.relax.checkEvery;
   r.skin = spec.relax.skin * d0;
   r.abortOverlap = spec.relax.abortOverlap;
-  r.newtonMirror = spec.relax.mirrorSymmetry;
-  // A damped pile's kinetic energy may rise for up to a period of its slowest mode (at L = 1000,
-  // 245 checks of 100 steps) without anything going wrong: only a longer rise means trouble.
-  const double slowestPeriodChecks =
-      2.0 * std::numbers::pi / d.slowestFrequency / (static_cast<double>(r.checkEvery) * r.dt);
-  r.abortKeRisingChecks = spec.relax.abortKeRisingChecks.value_or(
-      std::max(kMinKeRisingChecks, static_cast<long>(std::ceil(slowestPeriodChecks))));
+  r.md = mdSettings(spec, d, r, check);
+  r.newton.mirror = spec.relax.mirrorSymmetry;
+  r.newton.factorisation = spec.relax.factorisation;
+  return r;
+}
 
-  plan.world.law = makeContactLaw(e, d.stiffness, d.damping, "contact.e");
+}  // namespace
+
+RunPlan resolveRun(const ScenarioSpec& spec) {
+  const Checker check(spec);
+  checkConsistency(spec, check);
+
+  RunPlan plan;
+  plan.spec = spec;
+  const double d0 = spec.pile.diameter;
+  plan.pile = {spec.pile.bottomCount, d0, spec.pile.density, spec.pile.thickness.value_or(d0),
+               spec.pile.bottomSpacing.value_or(d0)};
+  if (spec.pile.shape == PileShape::Polygon) {
+    plan.pile.polygon = PolygonGrain{spec.pile.sides, spec.pile.polygonSize,
+                                     spec.pile.angleDegrees * std::numbers::pi / 180.0};
+    try {
+      checkPolygonLattice(plan.pile);
+    } catch (const InputError& error) {
+      check.fail(check.given("pile.angle") ? "pile.angle" : "pile.polygon_size", error.what());
+    }
+  }
+  plan.derived = deriveParameters(spec, plan.pile, check);
+  plan.settings = relaxSettings(spec, plan.derived, check);
+  const DerivedParameters& d = plan.derived;
+  plan.world.law = makeContactLaw(spec.contact.exponent, d.stiffness, d.damping, "contact.e");
   plan.world.gravity = spec.gravity.g;
   plan.world.baseHeight = 0.0;
   return plan;
@@ -289,19 +284,6 @@ RunPlan resolveRun(const ScenarioSpec& spec) {
 RunPlan planRun(const ScenarioSpec& spec) {
   RunPlan plan = resolveRun(spec);
   plan.world.particles = buildPile30(plan.pile);
-  const ParticleStore& p = plan.world.particles;
-  std::size_t unknowns = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) unknowns += p.isFixed(i) ? 0 : 2;
-  // A mirror-symmetric pile factorises its symmetric half (world/mirror_symmetry.hpp).
-  if (plan.settings.method == RelaxMethod::Newton && plan.settings.newtonMirror &&
-      MirrorSymmetry::find(p, 0.0)) {
-    unknowns /= 2;
-  }
-  const std::string& kind = spec.relax.factorisation;
-  plan.settings.cholesky =
-      kind == "supernodal" || (kind == "auto" && unknowns >= kSupernodalUnknowns)
-          ? CholeskyKind::Supernodal
-          : CholeskyKind::Simplicial;
   return plan;
 }
 

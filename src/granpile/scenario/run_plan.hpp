@@ -13,10 +13,11 @@
 ///    central column, omega_1 = pi/(2(H-1)) sqrt(1.5 k_lin/m).
 /// Any InputError names the key, its origin and what is allowed, before anything is simulated.
 
+#include "granpile/relax/newton_relax.hpp"
+#include "granpile/relax/relax_settings.hpp"
+#include "granpile/relax/world.hpp"
 #include "granpile/scenario/pile_builder.hpp"
 #include "granpile/scenario/scenario_spec.hpp"
-#include "granpile/world/relax_settings.hpp"
-#include "granpile/world/world.hpp"
 
 namespace granpile {
 
@@ -38,13 +39,8 @@ struct RunPlan {
   World world;                ///< the pile at rest
   RelaxSettings settings;     ///< fully resolved
   DerivedParameters derived;  ///< for the record
+  NewtonStart newtonStart;    ///< Newton's start (scenario/coarse_start.hpp: an estimate)
 };
-
-/// Largest omega*dt accepted for the stiffest mode. Gear5 with the velocity-dependent
-/// coefficients is only weakly stable on an undamped oscillator: its amplitude grows by less
-/// than 0.3 % per period at omega dt = 0.5 but by 2.4 % at 0.7 and explodes beyond 0.8
-/// (tests/unit/integrate/gear5_test.cpp measures this).
-inline constexpr double kGearStabilityLimit = 0.5;
 
 /// Validates `spec` and derives every setting, without building the pile (world.particles
 /// stays empty); throws InputError for any bad value.
@@ -53,12 +49,15 @@ RunPlan resolveRun(const ScenarioSpec& spec);
 /// resolveRun() plus the pile at rest: ready to run.
 RunPlan planRun(const ScenarioSpec& spec);
 
-/// The plan without its particles: what a run reports about itself, without a copy of the pile
-/// (at L = 3000, 120 MB).
+/// The plan without its particles and Newton's start: what a run reports about itself, without
+/// a copy of the pile.
 inline RunPlan withoutParticles(const RunPlan& plan) {
-  return {plan.spec, plan.pile,
-          World{{}, plan.world.law, plan.world.gravity, plan.world.baseHeight}, plan.settings,
-          plan.derived};
+  return {plan.spec,
+          plan.pile,
+          World{{}, plan.world.law, plan.world.gravity, plan.world.baseHeight},
+          plan.settings,
+          plan.derived,
+          {}};
 }
 
 }  // namespace granpile

@@ -15,18 +15,19 @@
 #include "granpile/io/csv_tables.hpp"
 #include "granpile/io/vtk_files.hpp"
 #include "granpile/scenario/coarse_start.hpp"
+#include "granpile/scenario/scenario_schema.hpp"
 
 namespace granpile {
 
-RunOutcome runPlan(RunPlan plan, const RunHook& hook, const SimulationState* resume,
+RunOutcome runPlan(RunPlan plan, const RunHook& hook, const RelaxState* resume,
                    const CoarseCheck& onCoarseCheck) {
   RunOutcome out;
   const auto start = std::chrono::steady_clock::now();
   out.plan = withoutParticles(plan);  // the outcome holds the particles' final state
   if (resume == nullptr) out.coarsePiles = startFromSmallerPile(plan, onCoarseCheck);
   // A resumed Newton run starts from the checkpoint's iterate, an estimate of its own.
-  if (resume != nullptr) plan.settings.newtonFromLattice = false;
-  Simulation sim(std::move(plan.world), std::move(plan.settings));
+  if (resume != nullptr) plan.newtonStart.fromLattice = false;
+  Simulation sim(std::move(plan.world), std::move(plan.settings), std::move(plan.newtonStart));
   if (resume != nullptr) sim.restore(*resume);
   out.relax = sim.relax([&](const StateCheck& c) { return !hook || hook(c, sim); });
   out.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -41,11 +42,6 @@ RunOutcome runPlan(RunPlan plan, const RunHook& hook, const SimulationState* res
 }
 
 namespace {
-template <class T>
-nlohmann::json orNull(const std::optional<T>& v) {
-  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
-}
-
 // The smaller piles solved for Newton's start, smallest first.
 nlohmann::json coarsePilesJson(const std::vector<CoarsePileSolve>& solves) {
   nlohmann::json list = nlohmann::json::array();
@@ -78,54 +74,27 @@ nlohmann::json shapesJson(const ParticleStore& p) {
   return shapes;
 }
 
+nlohmann::json newtonJson(const NewtonReport& r, const RunOutcome& o) {
+  return {{"iterations", o.relax.last.step},
+          {"minimum_verified", r.minimumVerified},
+          {"held_at_start", r.heldAtStart},
+          {"negative_curvature_escapes", r.negativeCurvatureEscapes},
+          {"mirror_symmetric", r.mirrorSymmetric},
+          {"residual_from_positions", r.residualFromPositions},
+          {"factorisation", r.cholesky == CholeskyKind::Supernodal ? "supernodal" : "simplicial"},
+          {"factorisations", r.factorisations},
+          {"cg_iterations", r.cgIterations},
+          {"local_iterations", r.localIterations},
+          {"coarse_piles", coarsePilesJson(o.coarsePiles)},
+          {"residuals", r.residuals}};
+}
+
 nlohmann::json regionJson(const RegionCounts& r) {
   return {{"horizontal_closed", r.horizontalClosed},
           {"horizontal_open", r.horizontalOpen},
           {"inclined_closed", r.inclinedClosed}};
 }
 }  // namespace
-
-nlohmann::json scenarioJson(const ScenarioSpec& s) {
-  return {
-      {"name", s.name},
-      {"source", s.source},
-      {"pile",
-       {{"L", s.pile.bottomCount},
-        {"d0", s.pile.diameter},
-        {"density", s.pile.density},
-        {"thickness", orNull(s.pile.thickness)},
-        {"bottom_spacing", orNull(s.pile.bottomSpacing)},
-        {"shape", s.pile.shape},
-        {"sides", s.pile.sides},
-        {"polygon_size", s.pile.polygonSize},
-        {"angle", s.pile.angleDegrees}}},
-      {"contact",
-       {{"e", s.contact.exponent},
-        {"stiffness", orNull(s.contact.stiffness)},
-        {"max_overlap", s.contact.maxOverlap},
-        {"damping", orNull(s.contact.damping)},
-        {"restitution", orNull(s.contact.restitution)},
-        {"damping_ratio", orNull(s.contact.dampingRatio)},
-        {"modulus", orNull(s.contact.modulus)},
-        {"viscosity", orNull(s.contact.viscosity)}}},
-      {"gravity", {{"g", s.gravity.g}, {"ramp_time", orNull(s.gravity.rampTime)}}},
-      {"relax",
-       {{"method", s.relax.method},
-        {"dt", orNull(s.relax.dt)},
-        {"check_dt", s.relax.checkDt},
-        {"coarse_start", s.relax.coarseStart},
-        {"mirror_symmetry", s.relax.mirrorSymmetry},
-        {"global_damping", orNull(s.relax.globalDamping)},
-        {"adaptive_damping", orNull(s.relax.adaptiveDamping)},
-        {"ke_over_pe", s.relax.keOverPe},
-        {"residual", s.relax.residual},
-        {"max_steps", s.relax.maxSteps},
-        {"check_every", s.relax.checkEvery},
-        {"skin", s.relax.skin},
-        {"abort_overlap", s.relax.abortOverlap},
-        {"abort_ke_rising_checks", orNull(s.relax.abortKeRisingChecks)}}},
-  };
-}
 
 nlohmann::json summaryJson(const RunOutcome& o) {
   const RunPlan& plan = o.plan;
@@ -138,26 +107,10 @@ nlohmann::json summaryJson(const RunOutcome& o) {
       {"converged", o.relax.converged()},
       {"aborted",
        o.relax.reason.empty() ? nlohmann::json(nullptr) : nlohmann::json(o.relax.reason)},
-      {"relax_method", plan.spec.relax.method},
-      {"newton",
-       plan.settings.method == RelaxMethod::Newton
-           ? nlohmann::json{{"iterations", o.relax.last.step},
-                            {"minimum_verified", o.relax.minimumVerified},
-                            {"held_at_start", o.relax.heldAtStart},
-                            {"negative_curvature_escapes", o.relax.negativeCurvatureEscapes},
-                            {"mirror_symmetric", o.relax.mirrorSymmetric},
-                            {"residual_from_positions", o.relax.residualFromPositions},
-                            {"factorisation", plan.settings.cholesky == CholeskyKind::Supernodal
-                                                  ? "supernodal"
-                                                  : "simplicial"},
-                            {"factorisations", o.relax.factorisations},
-                            {"cg_iterations", o.relax.cgIterations},
-                            {"local_iterations", o.relax.localIterations},
-                            {"coarse_piles", coarsePilesJson(o.coarsePiles)},
-                            {"residuals", o.relax.newtonResiduals}}
-           : nlohmann::json(nullptr)},
+      {"relax_method", choiceName("relax.method", plan.settings.method)},
+      {"newton", o.relax.newton ? newtonJson(*o.relax.newton, o) : nlohmann::json(nullptr)},
       {"md", plan.settings.method == RelaxMethod::Md
-                 ? nlohmann::json{{"adaptive_damping", plan.settings.adaptiveDamping},
+                 ? nlohmann::json{{"adaptive_damping", plan.settings.md.adaptiveDamping},
                                   {"final_global_damping", o.relax.last.globalDamping}}
                  : nlohmann::json(nullptr)},
       {"n_particles", o.particles.size()},
@@ -189,10 +142,10 @@ nlohmann::json summaryJson(const RunOutcome& o) {
         {"contact_time", plan.derived.contactTime},
         {"slowest_frequency", plan.derived.slowestFrequency},
         {"dt", plan.settings.dt},
-        {"global_damping", plan.settings.globalDamping},
-        {"damping_window", plan.settings.dampingWindow},
-        {"ramp_time", plan.settings.rampTime},
-        {"abort_ke_rising_checks", plan.settings.abortKeRisingChecks},
+        {"global_damping", plan.settings.md.globalDamping},
+        {"damping_window", plan.settings.md.dampingWindow},
+        {"ramp_time", plan.settings.md.rampTime},
+        {"abort_ke_rising_checks", plan.settings.md.abortKeRisingChecks},
         {"skin", plan.settings.skin}}},
       {"scenario", scenarioJson(plan.spec)},
   };

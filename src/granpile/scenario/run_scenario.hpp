@@ -8,9 +8,9 @@
 
 #include "granpile/analysis/pile_analysis.hpp"
 #include "granpile/contact/contact.hpp"
+#include "granpile/relax/simulation.hpp"
 #include "granpile/scenario/coarse_start.hpp"
 #include "granpile/scenario/run_plan.hpp"
-#include "granpile/world/simulation.hpp"
 
 namespace granpile {
 
@@ -26,7 +26,7 @@ struct RunOutcome {
   PileAnalysis analysis;                     ///< stresses, profiles, network
   double wallSeconds = 0.0;                  ///< wall-clock time of the relaxation, s
   long neighborBuilds = 0;                   ///< Verlet-list rebuilds
-  SimulationState finalState;                ///< for a final checkpoint
+  RelaxState finalState;                     ///< for a final checkpoint
   std::vector<CoarsePileSolve> coarsePiles;  ///< Newton: the smaller piles solved for the start
 };
 
@@ -34,12 +34,9 @@ struct RunOutcome {
 /// `resume`, continues from that state (from a checkpoint of the same plan) instead of rest.
 /// Newton's smaller piles (coarse_start.hpp) call `onCoarseCheck` instead. The plan's particles
 /// become the simulation's: a caller that moves its plan in holds no copy of the pile while it
-/// relaxes (at L = 3000, 120 MB per copy).
-RunOutcome runPlan(RunPlan plan, const RunHook& hook = {}, const SimulationState* resume = nullptr,
+/// relaxes.
+RunOutcome runPlan(RunPlan plan, const RunHook& hook = {}, const RelaxState* resume = nullptr,
                    const CoarseCheck& onCoarseCheck = {});
-
-/// The scenario as JSON, unset optional values as null.
-nlohmann::json scenarioJson(const ScenarioSpec& spec);
 
 /// summary.json's content (docs/outputs.md).
 nlohmann::json summaryJson(const RunOutcome& outcome);

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -61,9 +62,18 @@ KeyValue readValue(const ScenarioSpec& spec, const std::string& key, const Scena
     case KeyType::Boolean:
       if (auto b = node.value_exact<bool>()) return *b;
       throw bad(gotType(node));
-    case KeyType::Text:
-      if (auto s = node.value_exact<std::string>()) return *s;
-      throw bad(gotType(node));
+    case KeyType::Text: {
+      const auto s = node.value_exact<std::string>();
+      if (!s) throw bad(gotType(node));
+      if (decl.allowed.choices.empty()) return *s;
+      const auto& choices = decl.allowed.choices;
+      const auto it = std::find(choices.begin(), choices.end(), *s);
+      if (it == choices.end()) {
+        throw InputError(fmt::format("{}: {} must be {} (got \"{}\")", where(spec, key, node), key,
+                                     decl.allowed.text, *s));
+      }
+      return static_cast<long>(it - choices.begin());
+    }
   }
   throw bad("unknown kind");
 }
@@ -84,7 +94,7 @@ void applyTable(ScenarioSpec& spec, const toml::table& table, const std::string&
                       where(spec, key, node), key,
                       near.empty() ? "" : fmt::format(" (did you mean '{}'?)", near)));
     }
-    decl->set(spec, readValue(spec, key, *decl, node));
+    decl->field.set(spec, readValue(spec, key, *decl, node));
     spec.origin.try_emplace(key, where(spec, key, node));
   }
 }

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <iterator>
+#include <optional>
+#include <type_traits>
 
 #include "granpile/contact/contact_law.hpp"
 
@@ -25,11 +27,63 @@ Allowed below(double lo, double hi) {
   return {fmt::format("in [{}, {})", lo, hi), [=](double v) { return v >= lo && v < hi; }};
 }
 
-double num(const KeyValue& v) {
-  return std::get<double>(v);
+// An enumerated text key: its choices, in the order of the enum it sets.
+Allowed oneOf(std::vector<std::string_view> choices) {
+  std::string text;
+  for (std::size_t k = 0; k < choices.size(); ++k) {
+    text += fmt::format("{}\"{}\"",
+                        k == 0                    ? ""
+                        : k + 1 == choices.size() ? " or "
+                                                  : ", ",
+                        choices[k]);
+  }
+  return {text, {}, std::move(choices)};
 }
-long integer(const KeyValue& v) {
-  return std::get<long>(v);
+
+template <class T>
+void assign(T& to, const KeyValue& v) {
+  if constexpr (std::is_enum_v<T>) {
+    to = static_cast<T>(std::get<long>(v));
+  } else if constexpr (std::is_same_v<T, bool>) {
+    to = std::get<bool>(v);
+  } else if constexpr (std::is_integral_v<T>) {
+    to = static_cast<T>(std::get<long>(v));
+  } else if constexpr (std::is_floating_point_v<T>) {
+    to = std::get<double>(v);
+  } else {
+    to = std::get<std::string>(v);
+  }
+}
+template <class T>
+void assign(std::optional<T>& to, const KeyValue& v) {
+  T value{};
+  assign(value, v);
+  to = value;
+}
+template <class T>
+nlohmann::json echo(const T& value) {
+  if constexpr (std::is_enum_v<T>) {
+    return static_cast<long>(value);
+  } else {
+    return value;
+  }
+}
+template <class T>
+nlohmann::json echo(const std::optional<T>& value) {
+  return value ? echo(*value) : nlohmann::json(nullptr);
+}
+
+// The key's value is spec.*Section.*Member.
+template <auto Section, auto Member>
+KeyField field() {
+  return {[](ScenarioSpec& s, const KeyValue& v) { assign(s.*Section.*Member, v); },
+          [](const ScenarioSpec& s) { return echo(s.*Section.*Member); }};
+}
+// The key's value is spec.*Member.
+template <auto Member>
+KeyField topField() {
+  return {[](ScenarioSpec& s, const KeyValue& v) { assign(s.*Member, v); },
+          [](const ScenarioSpec& s) { return echo(s.*Member); }};
 }
 
 std::size_t editDistance(std::string_view a, std::string_view b) {
@@ -54,7 +108,6 @@ std::string_view leafOf(std::string_view key) {
 
 std::vector<ScenarioKey> makeKeys() {
   using S = ScenarioSpec;
-  using V = KeyValue;
   return {
       {"name",
        KeyType::Text,
@@ -62,42 +115,34 @@ std::vector<ScenarioKey> makeKeys() {
        {},
        "\"pile\"",
        "free text echoed in summary.json",
-       [](S& s, const V& v) { s.name = std::get<std::string>(v); }},
+       topField<&S::name>()},
       {"pile.L", KeyType::Integer, "-", between(4, 10000, false), "100",
        "particles in the fixed bottom row; H = floor((L-1)/3)+1 layers",
-       [](S& s, const V& v) { s.pile.bottomCount = static_cast<int>(integer(v)); }},
+       field<&S::pile, &PileSection::bottomCount>()},
       {"pile.d0", KeyType::Number, "m", positive(), "1.5e-3", "grain diameter",
-       [](S& s, const V& v) { s.pile.diameter = num(v); }},
+       field<&S::pile, &PileSection::diameter>()},
       {"pile.density", KeyType::Number, "kg/m^3", positive(), "2500", "material density",
-       [](S& s, const V& v) { s.pile.density = num(v); }},
+       field<&S::pile, &PileSection::density>()},
       {"pile.thickness", KeyType::Number, "m", positive(), "d0",
        "out-of-plane thickness: mass = density * (pi d0^2/4) * thickness",
-       [](S& s, const V& v) { s.pile.thickness = num(v); }},
+       field<&S::pile, &PileSection::thickness>()},
       {"pile.bottom_spacing", KeyType::Number, "m", positive(), "d0",
        "centre spacing of the fixed bottom row (< 2 d0)",
-       [](S& s, const V& v) { s.pile.bottomSpacing = num(v); }},
-      {"pile.shape",
-       KeyType::Text,
-       "-",
-       {},
-       "\"disk\"",
+       field<&S::pile, &PileSection::bottomSpacing>()},
+      {"pile.shape", KeyType::Text, "-", oneOf({"disk", "polygon"}), "\"disk\"",
        "grain shape: \"disk\", or \"polygon\" (regular polygons, contact.e = 1)",
-       [](S& s, const V& v) { s.pile.shape = std::get<std::string>(v); }},
+       field<&S::pile, &PileSection::shape>()},
       {"pile.sides", KeyType::Integer, "-", between(3, 64, false), "12",
-       "polygons: number of vertices",
-       [](S& s, const V& v) { s.pile.sides = static_cast<int>(integer(v)); }},
-      {"pile.polygon_size",
-       KeyType::Text,
-       "-",
-       {},
+       "polygons: number of vertices", field<&S::pile, &PileSection::sides>()},
+      {"pile.polygon_size", KeyType::Text, "-", oneOf({"circumscribed", "inscribed"}),
        "\"circumscribed\"",
        "polygons: d0 is the diameter of the circle through the vertices (\"circumscribed\") "
        "or touching the sides (\"inscribed\")",
-       [](S& s, const V& v) { s.pile.polygonSize = std::get<std::string>(v); }},
+       field<&S::pile, &PileSection::polygonSize>()},
       {"pile.angle", KeyType::Number, "degree", between(-360, 360, false), "0",
        "polygons: direction of one vertex, counterclockwise from +x (0: corners face the "
        "lattice neighbours)",
-       [](S& s, const V& v) { s.pile.angleDegrees = num(v); }},
+       field<&S::pile, &PileSection::angleDegrees>()},
       {"contact.e",
        KeyType::Number,
        "-",
@@ -105,52 +150,46 @@ std::vector<ScenarioKey> makeKeys() {
        "0",
        "exponent e = e1 = e2 of Eqs. (1) and (2): the contact law; 1: the overlap-area law of "
        "polygons",
-       [](S& s, const V& v) { s.contact.exponent = num(v); }},
+       field<&S::contact, &ContactSection::exponent>()},
       {"contact.stiffness", KeyType::Number, "N/m^(1+e)", positive(), "from max_overlap",
        "disks: k_e of Eq. (1); excludes contact.max_overlap",
-       [](S& s, const V& v) { s.contact.stiffness = num(v); }},
+       field<&S::contact, &ContactSection::stiffness>()},
       {"contact.max_overlap", KeyType::Number, "d0", between(0, 0.1, true), "1e-4",
        "largest static overlap (polygons: depth 2A/chord) wanted; k_e or E is derived from "
        "the pile's weight",
-       [](S& s, const V& v) { s.contact.maxOverlap = num(v); }},
+       field<&S::contact, &ContactSection::maxOverlap>()},
       {"contact.damping", KeyType::Number, "N s/m^(1+e)", nonNegative(), "from damping_ratio",
-       "disks: mu_e of Eq. (2)", [](S& s, const V& v) { s.contact.damping = num(v); }},
+       "disks: mu_e of Eq. (2)", field<&S::contact, &ContactSection::damping>()},
       {"contact.restitution", KeyType::Number, "-", between(0, 1, true), "-",
        "restitution of a head-on impact of two grains, gives mu_e (e = 0 only)",
-       [](S& s, const V& v) { s.contact.restitution = num(v); }},
+       field<&S::contact, &ContactSection::restitution>()},
       {"contact.damping_ratio", KeyType::Number, "-", below(0, 1), "0.2",
        "mu_e (polygons: eta) as a fraction of critical damping of a contact at the design "
        "overlap",
-       [](S& s, const V& v) { s.contact.dampingRatio = num(v); }},
+       field<&S::contact, &ContactSection::dampingRatio>()},
       {"contact.modulus", KeyType::Number, "N/m", positive(), "from max_overlap",
        "polygons: E of f = (E/l) A, the overlap-area law; excludes contact.max_overlap",
-       [](S& s, const V& v) { s.contact.modulus = num(v); }},
+       field<&S::contact, &ContactSection::modulus>()},
       {"contact.viscosity", KeyType::Number, "N s/m", nonNegative(), "from damping_ratio",
        "polygons: eta of the dashpot (eta/l) dA/dt",
-       [](S& s, const V& v) { s.contact.viscosity = num(v); }},
+       field<&S::contact, &ContactSection::viscosity>()},
       {"gravity.g", KeyType::Number, "m/s^2", positive(), "9.81",
-       "final gravitational acceleration", [](S& s, const V& v) { s.gravity.g = num(v); }},
+       "final gravitational acceleration", field<&S::gravity, &GravitySection::g>()},
       {"gravity.ramp_time", KeyType::Number, "s", nonNegative(), "2 pi/omega_1",
-       "time over which g rises smoothly from 0",
-       [](S& s, const V& v) { s.gravity.rampTime = num(v); }},
-      {"relax.method",
-       KeyType::Text,
-       "-",
-       {},
-       "\"md\"",
+       "time over which g rises smoothly from 0", field<&S::gravity, &GravitySection::rampTime>()},
+      {"relax.method", KeyType::Text, "-", oneOf({"md", "fire", "newton"}), "\"md\"",
        "\"md\": damped Gear MD with gravity ramped (the paper's); \"fire\": FIRE 2.0 "
        "minimisation; \"newton\": Newton's method with the exact Hessian (disks)",
-       [](S& s, const V& v) { s.relax.method = std::get<std::string>(v); }},
+       field<&S::relax, &RelaxSection::method>()},
       {"relax.dt", KeyType::Number, "s", positive(), "t_c/50",
-       "time step; refused when unstable for the stiffness",
-       [](S& s, const V& v) { s.relax.dt = num(v); }},
+       "time step; refused when unstable for the stiffness", field<&S::relax, &RelaxSection::dt>()},
       {"relax.check_dt",
        KeyType::Boolean,
        "-",
        {},
        "true",
        "refuse a time step beyond the stability limit; false lets it run (and abort)",
-       [](S& s, const V& v) { s.relax.checkDt = std::get<bool>(v); }},
+       field<&S::relax, &RelaxSection::checkDt>()},
       {"relax.coarse_start",
        KeyType::Boolean,
        "-",
@@ -158,15 +197,13 @@ std::vector<ScenarioKey> makeKeys() {
        "true",
        "\"newton\": start from the static pile with L/2 (itself solved so, down to L = 25), "
        "scaled and interpolated; false: from the lattice",
-       [](S& s, const V& v) { s.relax.coarseStart = std::get<bool>(v); }},
-      {"relax.factorisation",
-       KeyType::Text,
-       "-",
-       {},
+       field<&S::relax, &RelaxSection::coarseStart>()},
+      {"relax.factorisation", KeyType::Text, "-", oneOf({"auto", "simplicial", "supernodal"}),
        "\"auto\"",
        "\"newton\": the sparse Cholesky factorisation, \"simplicial\" (Eigen's LDL^T), "
-       "\"supernodal\" (CHOLMOD's LL^T) or \"auto\" (supernodal from 10 000 unknowns)",
-       [](S& s, const V& v) { s.relax.factorisation = std::get<std::string>(v); }},
+       "\"supernodal\" (CHOLMOD's LL^T) or \"auto\" (supernodal from 10 000 unknowns of the "
+       "system solved)",
+       field<&S::relax, &RelaxSection::factorisation>()},
       {"relax.mirror_symmetry",
        KeyType::Boolean,
        "-",
@@ -175,10 +212,10 @@ std::vector<ScenarioKey> makeKeys() {
        "\"newton\": a pile that is its own mirror image about x = 0 is solved in its symmetric "
        "displacements, half the unknowns, and its minimum checked on both halves of the Hessian; "
        "false: on all the unknowns",
-       [](S& s, const V& v) { s.relax.mirrorSymmetry = std::get<bool>(v); }},
+       field<&S::relax, &RelaxSection::mirrorSymmetry>()},
       {"relax.global_damping", KeyType::Number, "1/s", nonNegative(), "1.5 omega_1",
        "global viscous damping gamma: a = F/m - gamma v (with relax.adaptive_damping, its start)",
-       [](S& s, const V& v) { s.relax.globalDamping = num(v); }},
+       field<&S::relax, &RelaxSection::globalDamping>()},
       {"relax.adaptive_damping",
        KeyType::Boolean,
        "-",
@@ -186,28 +223,27 @@ std::vector<ScenarioKey> makeKeys() {
        "true, false if relax.global_damping is given",
        "\"md\": after the ramp gamma follows the pile's slowest motion, 1.75 times its measured "
        "frequency; false: gamma stays fixed",
-       [](S& s, const V& v) { s.relax.adaptiveDamping = std::get<bool>(v); }},
+       field<&S::relax, &RelaxSection::adaptiveDamping>()},
       {"relax.ke_over_pe", KeyType::Number, "-", positive(), "1e-8",
-       "static when E_kin/E_pot is below this ...",
-       [](S& s, const V& v) { s.relax.keOverPe = num(v); }},
+       "static when E_kin/E_pot is below this ...", field<&S::relax, &RelaxSection::keOverPe>()},
       {"relax.residual", KeyType::Number, "-", positive(), "1e-4",
        "... and max |F_i|/(m_i g) over mobile grains is below this",
-       [](S& s, const V& v) { s.relax.residual = num(v); }},
+       field<&S::relax, &RelaxSection::residual>()},
       {"relax.max_steps", KeyType::Integer, "-", between(1, 1e12, false), "2000000",
        "step limit; reaching it first is exit status 3",
-       [](S& s, const V& v) { s.relax.maxSteps = integer(v); }},
+       field<&S::relax, &RelaxSection::maxSteps>()},
       {"relax.check_every", KeyType::Integer, "-", between(1, 1e9, false), "100",
        "steps between two checks of the stop and abort criteria",
-       [](S& s, const V& v) { s.relax.checkEvery = integer(v); }},
+       field<&S::relax, &RelaxSection::checkEvery>()},
       {"relax.skin", KeyType::Number, "d0", between(0, 1, true), "0.05", "Verlet-list skin",
-       [](S& s, const V& v) { s.relax.skin = num(v); }},
+       field<&S::relax, &RelaxSection::skin>()},
       {"relax.abort_overlap", KeyType::Number, "diameter", between(0, 1, true), "0.1",
        "abort (exit 4) when an overlap exceeds this fraction of the smaller diameter",
-       [](S& s, const V& v) { s.relax.abortOverlap = num(v); }},
+       field<&S::relax, &RelaxSection::abortOverlap>()},
       {"relax.abort_ke_rising_checks", KeyType::Integer, "-", between(2, 1e9, false),
        "max(50, checks in 2 pi/omega_1)",
        "abort when E_kin rises at this many consecutive checks after the ramp",
-       [](S& s, const V& v) { s.relax.abortKeRisingChecks = integer(v); }},
+       field<&S::relax, &RelaxSection::abortKeRisingChecks>()},
   };
 }
 
@@ -253,6 +289,22 @@ std::string_view keyTypeName(KeyType type) {
       return "a string";
   }
   return "a value";
+}
+
+nlohmann::json scenarioJson(const ScenarioSpec& spec) {
+  nlohmann::json out = {{"source", spec.source}};
+  for (const ScenarioKey& key : scenarioKeys()) {
+    nlohmann::json value = key.field.get(spec);
+    if (!key.allowed.choices.empty()) value = key.allowed.choices.at(value.get<std::size_t>());
+    nlohmann::json* at = &out;
+    std::string_view rest = key.name;
+    for (auto dot = rest.find('.'); dot != std::string_view::npos; dot = rest.find('.')) {
+      at = &(*at)[std::string(rest.substr(0, dot))];
+      rest.remove_prefix(dot + 1);
+    }
+    (*at)[std::string(rest)] = std::move(value);
+  }
+  return out;
 }
 
 std::string scenarioKeysText() {

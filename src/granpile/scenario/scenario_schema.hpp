@@ -8,6 +8,7 @@
 /// live in planRun(), which sees the whole scenario.
 
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
 #include <variant>
@@ -23,21 +24,31 @@ enum class KeyType { Integer, Number, Boolean, Text };
 /// A key's value after type checking.
 using KeyValue = std::variant<long, double, bool, std::string>;
 
-/// What values a key accepts: a predicate and its description ("> 0", "in (0, 0.1]").
+/// What values a key accepts: a predicate and its description ("> 0", "in (0, 0.1]"), or for
+/// an enumerated text key its choices, which the parser turns into their index (the enum's
+/// value: the choices are listed in the enum's order).
 struct Allowed {
-  std::string text;                     ///< for messages and docs; empty: any value
-  std::function<bool(double)> accepts;  ///< null: any value
+  std::string text;                       ///< for messages and docs; empty: any value
+  std::function<bool(double)> accepts;    ///< numbers: null for any value
+  std::vector<std::string_view> choices;  ///< text keys: the values allowed; empty: any text
+};
+
+/// Where a key's value lives in a ScenarioSpec: how to store it and how to read it back (JSON
+/// null for an unset optional; an enumerated key's index, which scenarioJson names).
+struct KeyField {
+  std::function<void(ScenarioSpec&, const KeyValue&)> set;
+  std::function<nlohmann::json(const ScenarioSpec&)> get;
 };
 
 /// One scenario key.
 struct ScenarioKey {
-  std::string_view name;                                    ///< dotted name, e.g. "contact.e"
-  KeyType type;                                             ///< TOML type
-  std::string_view unit;                                    ///< SI unit, "-" when dimensionless
-  Allowed allowed;                                          ///< allowed values (numbers only)
-  std::string_view defaultValue;                            ///< as text, for docs
-  std::string_view meaning;                                 ///< one line
-  std::function<void(ScenarioSpec&, const KeyValue&)> set;  ///< stores the value
+  std::string_view name;          ///< dotted name, e.g. "contact.e"
+  KeyType type;                   ///< TOML type
+  std::string_view unit;          ///< SI unit, "-" when dimensionless
+  Allowed allowed;                ///< allowed values
+  std::string_view defaultValue;  ///< as text, for docs
+  std::string_view meaning;       ///< one line
+  KeyField field;                 ///< where the value lives
 };
 
 /// Every key, in documentation order.
@@ -46,11 +57,22 @@ const std::vector<ScenarioKey>& scenarioKeys();
 /// The key called `name`, or null.
 const ScenarioKey* findScenarioKey(std::string_view name);
 
+/// The name of an enumerated key's value: choiceName("relax.method", RelaxMethod::Fire) is
+/// "fire".
+template <class Enum>
+std::string_view choiceName(std::string_view key, Enum value) {
+  return findScenarioKey(key)->allowed.choices.at(static_cast<std::size_t>(value));
+}
+
 /// The known key nearest to `name` by edit distance, if it is a near miss; else empty.
 std::string nearestScenarioKey(std::string_view name);
 
 /// "an integer", "a number", "a boolean", "a string".
 std::string_view keyTypeName(KeyType type);
+
+/// The scenario as JSON, one entry per key nested by its dotted name (unset optional values
+/// as null, enumerated keys by name), and its source: summary.json's echo.
+nlohmann::json scenarioJson(const ScenarioSpec& spec);
 
 /// Plain-text table of every key, for --help-scenario.
 std::string scenarioKeysText();

@@ -2,26 +2,33 @@
 /// ScenarioSpec: what a scenario file says, as plain data with the documented defaults.
 ///
 /// An unset std::optional means "derive it from the pile" (see docs/physics.md). The parser
-/// fills this; validateScenario() checks it; planRun() turns it into a World and RelaxSettings.
+/// fills this (enumerated text keys as enums, scenario_schema.hpp); planRun() turns it into a World
+/// and RelaxSettings.
 
 #include <map>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "granpile/relax/relax_settings.hpp"
+#include "granpile/shape/convex_polygon.hpp"
+
 namespace granpile {
+
+/// The grains' shape.
+enum class PileShape { Disk, Polygon };
 
 /// [pile]
 struct PileSection {
-  int bottomCount = 100;                      ///< L
-  double diameter = 1.5e-3;                   ///< d0, m
-  double density = 2500.0;                    ///< kg/m^3
-  std::optional<double> thickness;            ///< m; default d0
-  std::optional<double> bottomSpacing;        ///< m; default d0
-  std::string shape = "disk";                 ///< "disk" or "polygon"
-  int sides = 12;                             ///< polygons: vertices of the regular polygon
-  std::string polygonSize = "circumscribed";  ///< polygons: which diameter is d0
-  double angleDegrees = 0.0;                  ///< polygons: direction of one vertex from +x
+  int bottomCount = 100;                ///< L
+  double diameter = 1.5e-3;             ///< d0, m
+  double density = 2500.0;              ///< kg/m^3
+  std::optional<double> thickness;      ///< m; default d0
+  std::optional<double> bottomSpacing;  ///< m; default d0
+  PileShape shape = PileShape::Disk;    ///< disks or regular polygons
+  int sides = 12;                       ///< polygons: vertices of the regular polygon
+  PolygonSize polygonSize = PolygonSize::Circumscribed;  ///< polygons: which diameter is d0
+  double angleDegrees = 0.0;  ///< polygons: direction of one vertex from +x
 };
 
 /// [contact]
@@ -44,11 +51,11 @@ struct GravitySection {
 
 /// [relax]
 struct RelaxSection {
-  std::string method = "md";            ///< "md" (damped Gear MD), "fire" (FIRE 2.0) or "newton"
-  std::optional<double> dt;             ///< s; default t_c / 50
-  bool checkDt = true;                  ///< refuse an unstable dt
-  bool coarseStart = true;              ///< Newton: start from the static pile L/2
-  std::string factorisation = "auto";   ///< Newton: "auto", "simplicial" or "supernodal"
+  RelaxMethod method = RelaxMethod::Md;               ///< damped Gear MD, FIRE 2.0 or Newton
+  std::optional<double> dt;                           ///< s; default t_c / 50
+  bool checkDt = true;                                ///< refuse an unstable dt
+  bool coarseStart = true;                            ///< Newton: start from the static pile L/2
+  Factorisation factorisation = Factorisation::Auto;  ///< Newton's sparse Cholesky kind
   bool mirrorSymmetry = true;           ///< Newton: a symmetric pile in its symmetric half
   std::optional<double> globalDamping;  ///< 1/s; default from the pile's slowest mode
   /// "md": gamma follows the slowest motion; default: on unless globalDamping is given

@@ -8,8 +8,6 @@
 #include <numbers>
 #include <vector>
 
-#include "granpile/scenario/run_plan.hpp"
-
 namespace granpile {
 namespace {
 

@@ -14,8 +14,8 @@
 #include <utility>
 
 #include "granpile/contact/pair_forces.hpp"
+#include "granpile/relax/simulation.hpp"
 #include "granpile/scenario/scenario_parser.hpp"
-#include "granpile/world/simulation.hpp"
 
 namespace granpile {
 namespace {
@@ -55,7 +55,7 @@ TEST_P(CoarseStart, EstimatesTheStaticStateFromThePileOfHalfTheSize) {
     const std::vector<CoarsePileSolve> solves = startFromSmallerPile(estimate);
     ASSERT_FALSE(solves.empty());
     EXPECT_EQ(solves.back().bottomCount, bottomCount / 2);
-    EXPECT_FALSE(estimate.settings.newtonFromLattice);
+    EXPECT_FALSE(estimate.newtonStart.fromLattice);
     // The smallest pile starts from the lattice, whose first step holds the touching pairs;
     // at these sizes every estimate's Hessian is positive definite, and nothing is held.
     for (const CoarsePileSolve& c : solves) {
@@ -73,7 +73,7 @@ TEST_P(CoarseStart, EstimatesTheStaticStateFromThePileOfHalfTheSize) {
     }
     Simulation exact(lattice.world, lattice.settings);
     ASSERT_TRUE(exact.relax().converged());
-    expectClosedContactsPredicted(exact, estimate.settings.newtonClosedAtStart, bottomCount);
+    expectClosedContactsPredicted(exact, estimate.newtonStart.closedAtStart, bottomCount);
     const ParticleStore& p = lattice.world.particles;
     double largest = 0.0;
     double worst = 0.0;
@@ -102,7 +102,7 @@ TEST(CoarseStartOff, LeavesTheLatticeWhenSwitchedOffOrTooSmall) {
   const std::vector<Vec2> before = off.world.particles.position;
   EXPECT_TRUE(startFromSmallerPile(off).empty());
   EXPECT_EQ(off.world.particles.position, before);
-  EXPECT_TRUE(off.settings.newtonFromLattice);
+  EXPECT_TRUE(off.newtonStart.fromLattice);
   RunPlan small = newtonPlan("linear", 49);  // L/2 = 24 is below the smallest coarse pile
   EXPECT_TRUE(startFromSmallerPile(small).empty());
   RunPlan md = planRun(parseScenarioFile(
@@ -126,7 +126,7 @@ TEST(CoarseStartStopped, LeavesTheLatticeAndSaysWhichPilesStopped) {
   EXPECT_FALSE(solves[1].converged);
   EXPECT_EQ(asked, (std::vector<int>{25, 50}));  // each stopped at its first check
   EXPECT_EQ(plan.world.particles.position, before);
-  EXPECT_TRUE(plan.settings.newtonFromLattice);
+  EXPECT_TRUE(plan.newtonStart.fromLattice);
 }
 
 INSTANTIATE_TEST_SUITE_P(Laws, CoarseStart, testing::Values("linear", "hertz"));

@@ -7,6 +7,7 @@
 #include <tuple>
 
 #include "granpile/core/errors.hpp"
+#include "granpile/relax/simulation.hpp"
 #include "granpile/scenario/run_plan.hpp"
 #include "granpile/scenario/scenario_parser.hpp"
 
@@ -108,11 +109,11 @@ TEST(ScenarioPlan, DerivesStiffnessFromTheDesignOverlap) {
   EXPECT_NEAR(plan.settings.dt, plan.derived.contactTime / 50.0, 1e-18);
 }
 
-// The unknowns counted are those factorised: half of them in a mirror-symmetric pile, all of
-// them with relax.mirror_symmetry = false.
+// Newton chooses its factorisation by the unknowns it factorises: half of them in a
+// mirror-symmetric pile, all of them with relax.mirror_symmetry = false.
 TEST(ScenarioPlan, NewtonFactorisesSupernodallyFromTenThousandUnknowns) {
   const auto kindAt = [](int L, const std::string& factorisation, bool mirror) {
-    const RunPlan plan = planRun(
+    RunPlan plan = planRun(
         parseScenarioText("", "x",
                           {"pile.L=" + std::to_string(L), "relax.method=\"newton\"",
                            "relax.factorisation=" + factorisation,
@@ -121,7 +122,9 @@ TEST(ScenarioPlan, NewtonFactorisesSupernodallyFromTenThousandUnknowns) {
     for (std::size_t i = 0; i < plan.world.particles.size(); ++i) {
       unknowns += plan.world.particles.isFixed(i) ? 0 : 2;
     }
-    return std::pair{mirror ? unknowns / 2 : unknowns, plan.settings.cholesky};
+    plan.settings.maxSteps = 0;  // Newton chooses the kind before its first step
+    Simulation sim(plan.world, plan.settings);
+    return std::pair{mirror ? unknowns / 2 : unknowns, sim.relax().newton->cholesky};
   };
   for (const auto& [mirror, small, large] : {std::tuple{false, 160, 190}, {true, 230, 270}}) {
     const auto [below, smallKind] = kindAt(small, "\"auto\"", mirror);

@@ -1,0 +1,68 @@
+#pragma once
+/// Everything that evolves during a run: with the scenario it continues the run. Each method's
+/// part is its own; the neighbour list's is shared.
+
+#include <array>
+#include <variant>
+#include <vector>
+
+#include "granpile/core/index_pair.hpp"
+#include "granpile/core/vec2.hpp"
+
+namespace granpile {
+
+/// The Verlet list: its pairs, the positions of its last build and its builds so far.
+struct NeighborState {
+  std::vector<IndexPair> pairs;
+  std::vector<Vec2> builtAt;
+  long builds = 0;
+};
+
+/// MD's adaptive global damping: gamma now, and the state of the last measurement, which the
+/// next one compares with.
+struct DampingState {
+  double gamma = 0.0;          ///< 1/s, the global damping now
+  long measuredAt = -1;        ///< the step of the last measurement; -1: none yet
+  std::vector<Vec2> position;  ///< the positions then
+  std::vector<Vec2> force;     ///< the net forces then (gravity and contacts)
+  std::vector<double> angle;   ///< polygons: the angles then
+  std::vector<double> torque;  ///< polygons: the torques then
+};
+
+/// Damped Gear MD: the integrators' derivatives, the kinetic-energy monitor and the damping.
+struct MdState {
+  std::array<std::vector<Vec2>, 6> gear;    ///< Gear5 scaled derivatives r0..r5
+  std::array<std::vector<double>, 6> spin;  ///< the angles' (polygons; empty for disks)
+  long keRisingChecks = 0;                  ///< consecutive checks with E_kin rising
+  double previousKineticEnergy = 0.0;       ///< E_kin at the previous check
+  DampingState damping;                     ///< the global damping and its last measurement
+};
+
+/// FIRE 2.0's adaptive parameters (Guenole et al., Comput. Mater. Sci. 175, 109584 (2020)).
+struct FireParameters {
+  double dt = 0.0;         ///< s, current time step
+  double alpha = 0.0;      ///< velocity-force mixing
+  long positiveSteps = 0;  ///< consecutive steps with P = F.v > 0
+  long negativeSteps = 0;  ///< consecutive steps with P <= 0
+};
+
+/// FIRE: the positions and fictitious velocities (angles too for polygons) and its parameters.
+struct FireState {
+  std::vector<Vec2> position, velocity;
+  std::vector<double> angle, angularVelocity;  ///< polygons; empty for disks
+  FireParameters parameters;
+};
+
+/// Newton: the iterate, at rest.
+struct NewtonState {
+  std::vector<Vec2> position;
+};
+
+/// The state of a run of any method.
+struct RelaxState {
+  long step = 0;                                         ///< steps (Newton: iterations) done
+  NeighborState neighbors;                               ///< the Verlet list
+  std::variant<MdState, FireState, NewtonState> method;  ///< the method's own state
+};
+
+}  // namespace granpile

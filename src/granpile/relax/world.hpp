@@ -1,0 +1,16 @@
+#pragma once
+
+#include "granpile/contact/contact_law.hpp"
+#include "granpile/particles/particle_store.hpp"
+
+namespace granpile {
+
+/// The physical system: particles, their contact law, and gravity.
+struct World {
+  ParticleStore particles;        ///< all particles, the fixed bottom row included
+  ContactLaw law{LinearLaw({})};  ///< normal contact law
+  double gravity = 9.81;          ///< m/s^2, final magnitude of g (acts along -z)
+  double baseHeight = 0.0;        ///< m, z of the bottom row's centres: zero of E_pot
+};
+
+}  // namespace granpile
