@@ -194,44 +194,37 @@ int reproduceCommand(const fs::path& out, const std::string& scenarioDir) {
   return worst;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  // Newton's factorisations allocate and free work arrays of megabytes in every iteration. Above
-  // glibc's adaptive mmap threshold each one came back from the kernel as fresh pages, faulted in
-  // and zeroed again: 40 000 page faults in an L = 400 run. Kept in the heap (up to glibc's
-  // largest threshold, 32 MiB), 29 000, and the run's median went from 1.42 to 1.08 s at the same
-  // peak memory (docs/performance.md).
+// Process-wide set-up, before anything runs.
+void setUpProcess() {
+  // Newton's factorisations allocate and free work arrays of megabytes in every iteration: kept
+  // in the heap (up to glibc's largest mmap threshold, 32 MiB) rather than mapped and zeroed
+  // afresh by the kernel each time.
   mallopt(M_MMAP_THRESHOLD, 32 << 20);
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
   // One heap for all threads: the halves of a factorisation allocate on their own threads, and
-  // memory one thread's heap freed was not reused by the other's. At L = 3000 the peak went from
-  // 2 085 436 to 2 026 408 kB, L = 100 took the same time (docs/performance.md); no thread
-  // allocates inside the MD or FIRE steps.
+  // memory that one thread's heap freed is then reused by the other's. No thread allocates
+  // inside the MD or FIRE steps.
   mallopt(M_ARENA_MAX, 1);
-  // Before anything runs, so that no BLAS worker thread spins beside granpile's own.
+  // So that no BLAS worker thread spins beside granpile's own.
   granpile::setUpBlas();
-  CLI::App app{"granpile: static granular piles in 2D by discrete-element simulation"};
-  app.require_subcommand(1);
-  app.set_version_flag("--version", GRANPILE_VERSION);
+}
 
-  RunOptions runOptions;
+CLI::App* addRunCommand(CLI::App& app, RunOptions& options) {
   CLI::App* run = app.add_subcommand("run", "relax a scenario's pile and write its outputs");
-  run->add_option("SCENARIO", runOptions.scenario, "scenario file (TOML)");
-  run->add_option("--out", runOptions.out, "output folder")->required();
-  run->add_option("--set", runOptions.overrides,
-                  "override a scenario key, e.g. --set contact.e=0.5");
-  run->add_option("--resume", runOptions.resume, "continue the run saved in this checkpoint");
+  run->add_option("SCENARIO", options.scenario, "scenario file (TOML)");
+  run->add_option("--out", options.out, "output folder")->required();
+  run->add_option("--set", options.overrides, "override a scenario key, e.g. --set contact.e=0.5");
+  run->add_option("--resume", options.resume, "continue the run saved in this checkpoint");
   run->add_option(
-         "--threads", runOptions.threads,
+         "--threads", options.threads,
          "OpenMP threads (default: OMP_NUM_THREADS or all cores); results do not depend on it")
       ->check(CLI::PositiveNumber);
-  run->add_option("--checkpoint", runOptions.checkpoint,
+  run->add_option("--checkpoint", options.checkpoint,
                   "checkpoint file (default OUT/checkpoint.gpck)");
-  run->add_option("--checkpoint-every", runOptions.checkpointEvery,
+  run->add_option("--checkpoint-every", options.checkpointEvery,
                   "write a checkpoint every this many seconds of wall-clock time")
       ->check(CLI::NonNegativeNumber);
-  run->add_option("--progress-every", runOptions.progressEvery,
+  run->add_option("--progress-every", options.progressEvery,
                   "a progress line at most every this many seconds, 0: at every check (default: "
                   "0.2, redrawn in place, on a terminal; 30 otherwise)")
       ->check(CLI::NonNegativeNumber);
@@ -251,28 +244,62 @@ int main(int argc, char** argv) {
       },
       "the same as a Markdown page (docs/scenario.md)");
   run->footer("Every scenario key: granpile run --help-scenario");
+  return run;
+}
 
-  std::string reproduceOut = "results/paper";
-  std::string scenarioDir = GRANPILE_SOURCE_DIR "/scenarios/paper";
+struct ReproduceOptions {
+  std::string out = "results/paper";
+  std::string scenarios = GRANPILE_SOURCE_DIR "/scenarios/paper";
+};
+
+CLI::App* addReproduceCommand(CLI::App& app, ReproduceOptions& options) {
   CLI::App* reproduce =
       app.add_subcommand("reproduce", "run the paper's piles and draw its figures and a report");
-  reproduce->add_option("--out", reproduceOut, "output folder")->capture_default_str();
+  reproduce->add_option("--out", options.out, "output folder")->capture_default_str();
   reproduce
-      ->add_option("--scenarios", scenarioDir,
+      ->add_option("--scenarios", options.scenarios,
                    "folder with linear.toml, hertz.toml and polygon.toml")
       ->capture_default_str();
+  return reproduce;
+}
 
+struct PlotOptions {
   std::string runDir;
   int row = 1;
   std::string field;
-  std::string plotOut;
-  CLI::App* plot = app.add_subcommand("plot", "draw the figures of one run folder");
-  plot->add_option("RUN_DIR", runDir, "a folder written by 'granpile run'")->required();
-  plot->add_option("--row", row, "layer of the row profiles")->capture_default_str();
-  plot->add_option("--field", field, "also draw a stress map of this field")
-      ->check(CLI::IsMember({"Szz", "ratio", "phi"}));
-  plot->add_option("--out", plotOut, "folder for the figures (default: RUN_DIR)");
+  std::string out;
+};
 
+CLI::App* addPlotCommand(CLI::App& app, PlotOptions& options) {
+  CLI::App* plot = app.add_subcommand("plot", "draw the figures of one run folder");
+  plot->add_option("RUN_DIR", options.runDir, "a folder written by 'granpile run'")->required();
+  plot->add_option("--row", options.row, "layer of the row profiles")->capture_default_str();
+  plot->add_option("--field", options.field, "also draw a stress map of this field")
+      ->check(CLI::IsMember({"Szz", "ratio", "phi"}));
+  plot->add_option("--out", options.out, "folder for the figures (default: RUN_DIR)");
+  return plot;
+}
+
+int plotCommand(const PlotOptions& o) {
+  std::vector<std::string> args = {o.runDir, "--row", std::to_string(o.row)};
+  if (!o.field.empty()) args.insert(args.end(), {"--field", o.field});
+  if (!o.out.empty()) args.insert(args.end(), {"--out", o.out});
+  return granpile::runPythonScript("plot_run.py", args);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  setUpProcess();
+  CLI::App app{"granpile: static granular piles in 2D by discrete-element simulation"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", GRANPILE_VERSION);
+  RunOptions runOptions;
+  ReproduceOptions reproduceOptions;
+  PlotOptions plotOptions;
+  const CLI::App* run = addRunCommand(app, runOptions);
+  const CLI::App* reproduce = addReproduceCommand(app, reproduceOptions);
+  addPlotCommand(app, plotOptions);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -283,11 +310,8 @@ int main(int argc, char** argv) {
     std::signal(SIGINT, onSignal);
     std::signal(SIGTERM, onSignal);
     if (*run) return runCommand(runOptions);
-    if (*reproduce) return reproduceCommand(reproduceOut, scenarioDir);
-    std::vector<std::string> args = {runDir, "--row", std::to_string(row)};
-    if (!field.empty()) args.insert(args.end(), {"--field", field});
-    if (!plotOut.empty()) args.insert(args.end(), {"--out", plotOut});
-    return granpile::runPythonScript("plot_run.py", args);
+    if (*reproduce) return reproduceCommand(reproduceOptions.out, reproduceOptions.scenarios);
+    return plotCommand(plotOptions);
   } catch (const InputError& e) {
     fmt::print(stderr, "granpile: error: {}\n", e.what());
     return kExitInput;

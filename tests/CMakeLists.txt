@@ -11,6 +11,7 @@ add_executable(granpile_tests
   unit/scenario/scenario_errors_test.cpp
   unit/scenario/fuzz_corpus_test.cpp
   unit/scenario/coarse_start_test.cpp
+  unit/scenario/scenario_schema_test.cpp
   unit/analysis/stress_test.cpp
   unit/linalg/sparse_cholesky_test.cpp
   unit/linalg/refined_solve_test.cpp

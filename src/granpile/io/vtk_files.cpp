@@ -70,7 +70,6 @@ constexpr int kVtkPolygon = 7;
 
 // The per-particle arrays shared by particles.vtu (point data) and polygons.vtu (cell data).
 void particleFields(TextStream& out, const ParticleStore& p, const PileAnalysis& a, std::size_t n) {
-  const Out it = out.it();
   dataArray(out, "Float64", "angle", 1, n,
             [&](std::size_t i, Out o) { fmt::format_to(o, "{}", p.angle[i]); });
   dataArray(out, "Float64", "omega", 1, n,

@@ -13,18 +13,19 @@ namespace granpile {
 namespace {
 
 Allowed positive() {
-  return {"> 0", [](double v) { return v > 0.0; }};
+  return {"> 0", [](double v) { return v > 0.0; }, {}};
 }
 Allowed nonNegative() {
-  return {">= 0", [](double v) { return v >= 0.0; }};
+  return {">= 0", [](double v) { return v >= 0.0; }, {}};
 }
 // lo < v <= hi when lowOpen, lo <= v <= hi otherwise (the upper end is always closed).
 Allowed between(double lo, double hi, bool lowOpen) {
   return {fmt::format("in {}{}, {}]", lowOpen ? "(" : "[", lo, hi),
-          [=](double v) { return (lowOpen ? v > lo : v >= lo) && v <= hi; }};
+          [=](double v) { return (lowOpen ? v > lo : v >= lo) && v <= hi; },
+          {}};
 }
 Allowed below(double lo, double hi) {
-  return {fmt::format("in [{}, {})", lo, hi), [=](double v) { return v >= lo && v < hi; }};
+  return {fmt::format("in [{}, {})", lo, hi), [=](double v) { return v >= lo && v < hi; }, {}};
 }
 
 // An enumerated text key: its choices, in the order of the enum it sets.
@@ -106,8 +107,10 @@ std::string_view leafOf(std::string_view key) {
   return dot == std::string_view::npos ? key : key.substr(dot + 1);
 }
 
-std::vector<ScenarioKey> makeKeys() {
-  using S = ScenarioSpec;
+using S = ScenarioSpec;
+
+// [pile] and the scenario's name.
+std::vector<ScenarioKey> pileKeys() {
   return {
       {"name",
        KeyType::Text,
@@ -143,10 +146,16 @@ std::vector<ScenarioKey> makeKeys() {
        "polygons: direction of one vertex, counterclockwise from +x (0: corners face the "
        "lattice neighbours)",
        field<&S::pile, &PileSection::angleDegrees>()},
+  };
+}
+
+// [contact]
+std::vector<ScenarioKey> contactKeys() {
+  return {
       {"contact.e",
        KeyType::Number,
        "-",
-       {"one of " + supportedExponents(), [](double v) { return isSupportedExponent(v); }},
+       {"one of " + supportedExponents(), [](double v) { return isSupportedExponent(v); }, {}},
        "0",
        "exponent e = e1 = e2 of Eqs. (1) and (2): the contact law; 1: the overlap-area law of "
        "polygons",
@@ -173,10 +182,22 @@ std::vector<ScenarioKey> makeKeys() {
       {"contact.viscosity", KeyType::Number, "N s/m", nonNegative(), "from damping_ratio",
        "polygons: eta of the dashpot (eta/l) dA/dt",
        field<&S::contact, &ContactSection::viscosity>()},
+  };
+}
+
+// [gravity]
+std::vector<ScenarioKey> gravityKeys() {
+  return {
       {"gravity.g", KeyType::Number, "m/s^2", positive(), "9.81",
        "final gravitational acceleration", field<&S::gravity, &GravitySection::g>()},
       {"gravity.ramp_time", KeyType::Number, "s", nonNegative(), "2 pi/omega_1",
        "time over which g rises smoothly from 0", field<&S::gravity, &GravitySection::rampTime>()},
+  };
+}
+
+// [relax]
+std::vector<ScenarioKey> relaxKeys() {
+  return {
       {"relax.method", KeyType::Text, "-", oneOf({"md", "fire", "newton"}), "\"md\"",
        "\"md\": damped Gear MD with gravity ramped (the paper's); \"fire\": FIRE 2.0 "
        "minimisation; \"newton\": Newton's method with the exact Hessian (disks)",
@@ -250,7 +271,13 @@ std::vector<ScenarioKey> makeKeys() {
 }  // namespace
 
 const std::vector<ScenarioKey>& scenarioKeys() {
-  static const std::vector<ScenarioKey> keys = makeKeys();
+  static const std::vector<ScenarioKey> keys = [] {
+    std::vector<ScenarioKey> all;
+    for (auto&& section : {pileKeys(), contactKeys(), gravityKeys(), relaxKeys()}) {
+      all.insert(all.end(), section.begin(), section.end());
+    }
+    return all;
+  }();
   return keys;
 }
 
