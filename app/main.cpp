@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "granpile/core/errors.hpp"
+#include "granpile/core/thread_environment.hpp"
 #include "granpile/io/checkpoint.hpp"
 #include "granpile/linalg/blas_setup.hpp"
 #include "granpile/scenario/run_scenario.hpp"
@@ -196,6 +197,8 @@ int reproduceCommand(const fs::path& out, const std::string& scenarioDir) {
 
 // Process-wide set-up, before anything runs.
 void setUpProcess() {
+  const std::string threads = granpile::dropInvalidThreadCount();
+  if (!threads.empty()) fmt::print(stderr, "granpile: warning: {}\n", threads);
   // Newton's factorisations allocate and free work arrays of megabytes in every iteration: kept
   // in the heap (up to glibc's largest mmap threshold, 32 MiB) rather than mapped and zeroed
   // afresh by the kernel each time.

@@ -6,17 +6,36 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED)
 find_package(Threads REQUIRED)
-# granpile's parallel regions, and CHOLMOD's inside its supernodal factorisation, run on LLVM's
-# OpenMP runtime (Debian's libomp-14-dev), which also serves the GOMP_* entry points that GCC and
-# Debian's libcholmod call. GCC's libgomp ends every parallel region, even one that runs on a
-# single thread, with a futex system call. CHOLMOD opens such regions for each of its larger
-# supernodes; on a virtual machine whose system calls cost about a microsecond, an L = 1000 Newton
-# run took 0.55 of its time without them (docs/performance.md). The runtime is linked before
-# CHOLMOD, so that these symbols resolve to it; the libgomp that CHOLMOD still loads stays unused.
+# One OpenMP runtime, LLVM's (Debian's libomp-14-dev), serves granpile's parallel regions and
+# CHOLMOD's, through the GOMP_* entry points that GCC's code and Debian's libcholmod call. GCC's
+# libgomp ends every parallel region, even one that runs on a single thread, with a futex system
+# call, and CHOLMOD opens such regions for each of its larger supernodes: on a virtual machine,
+# where a system call costs about a microsecond, that is a large part of a Newton run. No option
+# of CHOLMOD or libgomp removes those regions or that call.
+#
+# libcholmod names libgomp.so.1 as a dependency, and would load GCC's runtime beside LLVM's: two
+# runtimes that each parse OMP_NUM_THREADS (LLVM's aborts on an empty one) and keep their own
+# threads. libcholmod's RUNPATH ($ORIGIN) keeps any RPATH of ours from redirecting its search,
+# but the dynamic linker satisfies a dependency by name from the objects already loaded. So the
+# programs load first a library named libgomp.so.1 that holds no code, only the symbol versions
+# libcholmod asks for (cmake/gomp_alias/): every OpenMP symbol then binds to LLVM's runtime, the
+# one OpenMP runtime in the process. tests/unit/core/parallel_test.cpp checks both.
 find_library(LLVM_OPENMP_LIBRARY omp PATHS /usr/lib/llvm-14/lib REQUIRED)
+add_library(granpile_gomp_alias SHARED ${PROJECT_SOURCE_DIR}/cmake/gomp_alias/gomp_alias.cpp)
+set_target_properties(granpile_gomp_alias PROPERTIES
+                      OUTPUT_NAME gomp SOVERSION 1
+                      LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/openmp
+                      LINK_DEPENDS ${PROJECT_SOURCE_DIR}/cmake/gomp_alias/libgomp.map)
+target_link_options(granpile_gomp_alias PRIVATE
+                    "LINKER:--version-script=${PROJECT_SOURCE_DIR}/cmake/gomp_alias/libgomp.map")
+# Linked even though no symbol of it is used (the toolchain links --as-needed).
+set(CMAKE_LINK_LIBRARY_USING_no_as_needed
+    "LINKER:--push-state,--no-as-needed" "<LINK_ITEM>" "LINKER:--pop-state")
+set(CMAKE_LINK_LIBRARY_USING_no_as_needed_SUPPORTED TRUE)
 add_library(granpile_openmp INTERFACE)
 target_compile_options(granpile_openmp INTERFACE ${OpenMP_CXX_FLAGS})
-target_link_libraries(granpile_openmp INTERFACE ${LLVM_OPENMP_LIBRARY} Threads::Threads)
+target_link_libraries(granpile_openmp INTERFACE "$<LINK_LIBRARY:no_as_needed,granpile_gomp_alias>"
+                      ${LLVM_OPENMP_LIBRARY} Threads::Threads)
 if(GRANPILE_BUILD_TESTS)
   find_package(GTest REQUIRED)
 endif()

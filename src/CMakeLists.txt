@@ -1,4 +1,5 @@
 add_library(granpile_core STATIC
+  granpile/core/thread_environment.cpp
   granpile/shape/convex_polygon.cpp
   granpile/shape/polygon_overlap.cpp
   granpile/contact/law_registry.cpp

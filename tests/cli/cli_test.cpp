@@ -15,8 +15,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-int runGranpile(const std::string& args) {
-  const std::string cmd = std::string(GRANPILE_BINARY) + " " + args + " 2>/dev/null";
+// `environment`: assignments put before the command, e.g. "OMP_NUM_THREADS=2 ".
+int runGranpile(const std::string& args, const std::string& environment = "") {
+  const std::string cmd = environment + std::string(GRANPILE_BINARY) + " " + args + " 2>/dev/null";
   const int status = std::system(cmd.c_str());
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
@@ -107,6 +108,27 @@ TEST_F(Cli, SetOverridesAKey) {
       0);
   const auto summary = nlohmann::json::parse(readFile(dir_ / "out/summary.json"));
   EXPECT_EQ(summary["scenario"]["pile"]["L"], 13);
+}
+
+// A run never crashes on OMP_NUM_THREADS, nor writes a garbage thread count: what is not a
+// thread count is dropped with a warning, and every value runs the pile, MD and Newton alike.
+TEST_F(Cli, AnyOmpNumThreadsRunsAndReportsARealThreadCount) {
+  const fs::path scenario = write("small.toml", kSmallPile);
+  long checked = 0;
+  for (const std::string method : {"md", "newton"}) {
+    for (const std::string value : {"", "abc", "0", "99999999", "1", "2"}) {
+      const fs::path out = dir_ / ("out-" + method + "-" + std::to_string(checked));
+      const int status = runGranpile("run " + scenario.string() + " --set relax.method='\"" +
+                                         method + "\"' --out " + out.string(),
+                                     "OMP_NUM_THREADS='" + value + "' ");
+      ASSERT_EQ(status, 0) << "OMP_NUM_THREADS='" << value << "' " << method;
+      const auto summary = nlohmann::json::parse(readFile(out / "summary.json"));
+      EXPECT_GE(summary["threads"].get<int>(), 1) << value;
+      EXPECT_LE(summary["threads"].get<int>(), value == "1" ? 1 : 1024) << value;
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 12);
 }
 
 TEST_F(Cli, StepLimitWritesOutputsMarkedNotConvergedAndExits3) {

@@ -10,10 +10,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <fstream>
 #include <limits>
+#include <set>
 #include <string>
 #include <utility>
 #include <vector>
+
+#include "granpile/core/thread_environment.hpp"
 
 namespace granpile {
 namespace {
@@ -77,6 +82,47 @@ TEST(OpenMpRuntime, ServesGranpileAndCholmodFromLlvmsLibomp) {
     EXPECT_NE(std::string(info.dli_fname).find("libomp.so"), std::string::npos)
         << name << " comes from " << info.dli_fname;
   }
+}
+
+// One OpenMP runtime in the process: the libgomp.so.1 that libcholmod asks for is the build's
+// empty alias (cmake/Dependencies.cmake), not GCC's runtime.
+TEST(OpenMpRuntime, IsTheOnlyOneLoaded) {
+  std::ifstream maps("/proc/self/maps");
+  std::set<std::string> runtimes;
+  for (std::string line; std::getline(maps, line);) {
+    const auto slash = line.find('/');
+    if (slash == std::string::npos) continue;
+    const std::string path = line.substr(slash);
+    const std::string name = path.substr(path.rfind('/') + 1);
+    if (name.rfind("libgomp", 0) == 0 || name.rfind("libomp", 0) == 0) runtimes.insert(path);
+  }
+  ASSERT_FALSE(runtimes.empty());
+  long checked = 0;
+  for (const std::string& path : runtimes) {
+    ++checked;
+    const bool llvm = path.find("libomp") != std::string::npos;
+    const bool alias = path.find("/openmp/libgomp.so.1") != std::string::npos;
+    EXPECT_TRUE(llvm || alias) << path << " is a second OpenMP runtime";
+  }
+  EXPECT_GE(checked, 2);  // LLVM's runtime and the alias
+}
+
+TEST(ThreadEnvironment, DropsWhatIsNotAThreadCount) {
+  const char* saved = std::getenv("OMP_NUM_THREADS");
+  const std::string before = saved ? saved : "";
+  for (const char* bad : {"", "abc", "0", "-2", "99999999", "2,", "4,x", " 2"}) {
+    setenv("OMP_NUM_THREADS", bad, 1);
+    EXPECT_NE(dropInvalidThreadCount().find("OMP_NUM_THREADS"), std::string::npos) << bad;
+    EXPECT_EQ(std::getenv("OMP_NUM_THREADS"), nullptr) << bad;
+  }
+  for (const char* good : {"1", "2", "1024", "4,2"}) {
+    setenv("OMP_NUM_THREADS", good, 1);
+    EXPECT_EQ(dropInvalidThreadCount(), "") << good;
+    EXPECT_STREQ(std::getenv("OMP_NUM_THREADS"), good);
+  }
+  unsetenv("OMP_NUM_THREADS");
+  EXPECT_EQ(dropInvalidThreadCount(), "");
+  if (saved) setenv("OMP_NUM_THREADS", before.c_str(), 1);
 }
 
 }  // namespace
