@@ -16,6 +16,7 @@ add_library(granpile_core STATIC
   granpile/relax/newton_relax.cpp
   granpile/relax/local_relax.cpp
   granpile/linalg/sparse_cholesky.cpp
+  granpile/linalg/graph_compression.cpp
   granpile/linalg/amd_ordering.cpp
   granpile/linalg/fill_ordering.cpp
   granpile/energy/mirror_symmetry.cpp

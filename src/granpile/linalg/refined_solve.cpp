@@ -17,7 +17,8 @@ Refined refine(const Eigen::SparseMatrix<double>& h, const Eigen::VectorXd& shif
   while (out.iterations < maxIterations) {
     ++out.iterations;
     Eigen::VectorXd& q = z;  // A p, in z's place (z is made anew from r below)
-    q = h.selfadjointView<Eigen::Lower>() * p + shift.cwiseProduct(p);
+    q = h.selfadjointView<Eigen::Lower>() * p;
+    if (shift.size() > 0) q += shift.cwiseProduct(p);
     const double curvature = p.dot(q);
     if (!(curvature > 0.0)) {
       out.indefinite = true;
@@ -45,7 +46,7 @@ std::optional<bool> definiteFromFactor(const Eigen::SparseMatrix<double>& h,
   std::uniform_real_distribution<double> uniform(-1.0, 1.0);
   Eigen::VectorXd b(h.rows());
   for (Eigen::Index k = 0; k < b.size(); ++k) b[k] = uniform(random);
-  const Refined r = refine(h, Eigen::VectorXd::Zero(h.rows()), f, b, tolerance, maxIterations);
+  const Refined r = refine(h, Eigen::VectorXd(), f, b, tolerance, maxIterations);
   iterations += r.iterations;
   if (r.indefinite) return false;
   if (r.converged) return true;

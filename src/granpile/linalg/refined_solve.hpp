@@ -20,7 +20,8 @@ struct Refined {
   bool indefinite = false;  ///< a direction of non-positive curvature was met
 };
 
-/// x with (H + diag(shift)) x = b, H given by its lower triangle `h`, by conjugate gradients
+/// x with (H + diag(shift)) x = b (an empty `shift`: H x = b), H given by its lower triangle
+/// `h`, by conjugate gradients
 /// preconditioned by a factorisation `f` of that matrix, to a relative residual `tolerance` in at
 /// most `maxIterations`. A direction of non-positive curvature shows that the matrix is not
 /// positive definite after all.

@@ -1,6 +1,5 @@
 #include "granpile/relax/newton_direction.hpp"
 
-#include <Eigen/IterativeLinearSolvers>
 #include <algorithm>
 #include <optional>
 #include <utility>
@@ -16,29 +15,6 @@ constexpr double kCertificateTolerance = 1e-8;  // its check of a minimum conver
 constexpr int kMaxCertificateIterations = 30;   // within these
 constexpr double kShiftGrow = 4.0;              // mu while H + mu M is not positive definite
 constexpr long kMaxShiftSkips = 4;              // directions that keep the last shift at most
-
-// Eigen's preconditioner interface around a factorisation made for an earlier Hessian.
-class EarlierFactorisation {
- public:
-  void use(const SparseCholesky& f) { f_ = &f; }
-  template <class Matrix>
-  EarlierFactorisation& analyzePattern(const Matrix&) {
-    return *this;
-  }
-  template <class Matrix>
-  EarlierFactorisation& factorize(const Matrix&) {
-    return *this;
-  }
-  template <class Matrix>
-  EarlierFactorisation& compute(const Matrix&) {
-    return *this;
-  }
-  Eigen::VectorXd solve(const Eigen::VectorXd& b) const { return f_->solve(b); }
-  Eigen::ComputationInfo info() const { return Eigen::Success; }
-
- private:
-  const SparseCholesky* f_ = nullptr;
-};
 
 }  // namespace
 
@@ -81,15 +57,10 @@ Eigen::VectorXd DirectionSolver::direction(SparseMatrix& h, long patternId,
                                            const Eigen::VectorXd& g, double tolerance, bool tryCg,
                                            const Eigen::VectorXd& mass, double shiftScale) {
   if (valid_ && tryCg) {
-    Eigen::ConjugateGradient<SparseMatrix, Eigen::Lower, EarlierFactorisation> cg;
-    cg.preconditioner().use(f_);
-    cg.setMaxIterations(kMaxCgIterations);
-    cg.setTolerance(tolerance);
-    cg.compute(h);
-    Eigen::VectorXd d = cg.solve(-g);
-    cgIterations_ += cg.iterations();
-    cgFailed_ = cg.info() != Eigen::Success || d.dot(g) >= 0.0;
-    if (!cgFailed_) return d;
+    const Refined r = refine(h, Eigen::VectorXd(), f_, -g, tolerance, kMaxCgIterations);
+    cgIterations_ += r.iterations;
+    cgFailed_ = !r.converged || r.indefinite || r.x.dot(g) >= 0.0;
+    if (!cgFailed_) return r.x;
   } else {
     cgFailed_ = false;
   }

@@ -1,5 +1,5 @@
-// AMD on the grains' graph orders a pattern of 2x2 blocks with each grain's two unknowns together
-// and about AMD's own fill on the unknowns; any other pattern gets AMD's own order.
+// AMD on the compressed graph orders a pattern of 2x2 blocks with each grain's two unknowns
+// together and about AMD's own fill on the unknowns, and splits the runs whose neighbours differ.
 
 #include "granpile/linalg/amd_ordering.hpp"
 
@@ -88,24 +88,26 @@ TEST(AmdOrdering, KeepsEachGrainsUnknownsTogetherWithAboutAmdsFill) {
   std::vector<int> natural(order.size());
   std::iota(natural.begin(), natural.end(), 0);  // a band of 60: 2.8 times AMD's fill here
   EXPECT_LT(grains, 0.5 * static_cast<double>(factorEntries(lower, natural)));
-  // The whole pattern gives the order of its lower triangle.
-  SparseMatrix full = lower.selfadjointView<Eigen::Lower>();
-  full.makeCompressed();
-  EXPECT_EQ(amdOrdering(static_cast<int>(full.rows()), full.outerIndexPtr(), full.innerIndexPtr()),
-            order);
 }
 
-TEST(AmdOrdering, OrdersAPatternWithoutBlocksAsAmdDoes) {
+// Where two consecutive unknowns do not have the same neighbours (an entry of a block missing,
+// or a last grain with one unknown, as on the axis of a mirror-symmetric half) each is a vertex
+// of its own, and the order is still a permutation with about AMD's fill.
+TEST(AmdOrdering, SplitsRunsWhoseNeighboursDiffer) {
   SparseMatrix lower = blockGridLaplacian(12);
-  lower.coeffRef(3, 0) = 0.0;  // an entry of block (1, 0) is missing from column 0's pattern
   lower.prune([](Eigen::Index row, Eigen::Index col, double) { return !(row == 3 && col == 0); });
   lower.makeCompressed();
-  const std::vector<int> order =
-      amdOrdering(static_cast<int>(lower.rows()), lower.outerIndexPtr(), lower.innerIndexPtr());
-  EXPECT_EQ(order, amdOnUnknowns(lower));
   const SparseMatrix odd = lower.topLeftCorner(lower.rows() - 1, lower.cols() - 1);
-  EXPECT_EQ(amdOrdering(static_cast<int>(odd.rows()), odd.outerIndexPtr(), odd.innerIndexPtr()),
-            amdOnUnknowns(odd));
+  long checked = 0;
+  for (const SparseMatrix* a : {static_cast<const SparseMatrix*>(&lower), &odd}) {
+    const std::vector<int> order =
+        amdOrdering(static_cast<int>(a->rows()), a->outerIndexPtr(), a->innerIndexPtr());
+    ASSERT_TRUE(isPermutation(order));
+    const auto entries = static_cast<double>(factorEntries(*a, order));
+    EXPECT_LT(entries, 1.1 * static_cast<double>(factorEntries(*a, amdOnUnknowns(*a))));
+    ++checked;
+  }
+  EXPECT_EQ(checked, 2);
 }
 
 }  // namespace
