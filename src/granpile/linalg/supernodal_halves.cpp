@@ -40,13 +40,15 @@ thread_local const std::atomic<bool>* stopFactorisation = nullptr;
 }  // namespace
 }  // namespace granpile
 
-// CHOLMOD cannot be told to stop a factorisation, but its supernodal loop returns at the first
-// diagonal block whose dpotrf reports a pivot that is not positive (with
-// quick_return_if_not_posdef). This definition, which the dynamic linker binds CHOLMOD's calls to,
-// reports one for a half whose twin has already failed, which would otherwise run on to its end
-// (at L = 3000 a failing half stopped after 0.16-0.36 s of the 2.2 s a half takes in one trace;
-// docs/performance.md). Every other call goes to LAPACK's own dpotrf. (CHOLMOD passes no hidden
-// length for `uplo`; LAPACK reads only its first character.)
+// A half that is not positive definite makes the whole matrix indefinite, and its twin's
+// factorisation, which may take as long again, is wasted. CHOLMOD has no option or callback that
+// stops a factorisation under way (its Common holds only an error handler, called after the fact),
+// but its supernodal loop returns at the first diagonal block whose dpotrf reports a pivot that is
+// not positive (with quick_return_if_not_posdef). This definition, which the dynamic linker binds
+// CHOLMOD's calls to, reports one for a half whose twin has already failed; every other call goes
+// to LAPACK's own dpotrf. (CHOLMOD passes no hidden length for `uplo`; LAPACK reads only its first
+// character.) tests/unit/linalg/sparse_cholesky_test.cpp checks that CHOLMOD's calls reach it, and
+// that a factorisation after a stopped one gives the bits it gives alone.
 extern "C" void dpotrf_(  // NOLINT(readability-identifier-naming)
     const char* uplo, const int* n, double* a, const int* lda, int* info, std::size_t length) {
   using Dpotrf = void(const char*, const int*, double*, const int*, int*, std::size_t);

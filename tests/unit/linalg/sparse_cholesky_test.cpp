@@ -81,6 +81,41 @@ TEST(SparseCholesky, RunsTheBlasKernelsOfThisCpuAndTheyFactoriseADenseBlock) {
   EXPECT_LT((f.solve(b) - expected).norm(), 1e-12 * expected.norm());
 }
 
+// An OpenBLAS that fell back to Prescott's kernels is given this CPU's (blas_setup.hpp): forced
+// to Prescott here, it runs them, and chooseBlasKernels gives it better ones (then the kernels it
+// had are put back, for the tests after this one).
+TEST(BlasSetup, GivesAnOpenBlasOnPrescottKernelsThoseOfThisCpu) {
+  const std::string kernels = setUpBlas().kernels;
+  __builtin_cpu_init();
+  if (kernels.empty() || !__builtin_cpu_supports("avx2")) {
+    GTEST_SKIP() << "not OpenBLAS on an AVX2 CPU";
+  }
+  // A user's OPENBLAS_CORETYPE would be kept: the test takes it away meanwhile.
+  const char* userChoice = std::getenv("OPENBLAS_CORETYPE");
+  const std::string saved = userChoice == nullptr ? "" : userChoice;
+  unsetenv("OPENBLAS_CORETYPE");
+  const auto coreName = reinterpret_cast<char* (*)()>(dlsym(RTLD_DEFAULT, "openblas_get_corename"));
+  ASSERT_NE(coreName, nullptr);
+  ASSERT_TRUE(restartBlasWith("Prescott"));
+  EXPECT_EQ(std::string(coreName()), "Prescott");
+  const std::string chosen = chooseBlasKernels();
+  EXPECT_NE(chosen, "Prescott");
+  EXPECT_EQ(std::string(coreName()), chosen);
+  EXPECT_EQ(std::getenv("OPENBLAS_CORETYPE"), nullptr);
+  ASSERT_TRUE(restartBlasWith(kernels.c_str()));
+  EXPECT_EQ(std::string(coreName()), kernels);
+  if (userChoice != nullptr) setenv("OPENBLAS_CORETYPE", saved.c_str(), 1);
+}
+
+// OpenBLAS's worker threads, started when it loaded, are stopped: blas_server_avail, its flag
+// of a running pool, is 0 after the set-up.
+TEST(BlasSetup, StopsOpenBlasesWorkerThreads) {
+  if (setUpBlas().kernels.empty()) GTEST_SKIP() << "not OpenBLAS";
+  const auto* running = static_cast<const int*>(dlsym(RTLD_DEFAULT, "blas_server_avail"));
+  if (running == nullptr) GTEST_SKIP() << "an OpenBLAS without a thread pool";
+  EXPECT_EQ(*running, 0);
+}
+
 // Above SupernodalHalves::kSplitUnknowns the supernodal factorisation is split in the halves
 // the caller gives: here the left and right columns of the grid, whose separator is the last
 // left column. It solves as the simplicial one does, on one thread and two alike to the last bit,
