@@ -13,6 +13,10 @@ add_executable(granpile_tests
   unit/scenario/coarse_start_test.cpp
   unit/scenario/scenario_schema_test.cpp
   unit/analysis/stress_test.cpp
+  unit/io/atomic_file_test.cpp
+  unit/io/checkpoint_test.cpp
+  unit/io/csv_tables_test.cpp
+  unit/io/vtk_files_test.cpp
   unit/linalg/sparse_cholesky_test.cpp
   unit/linalg/refined_solve_test.cpp
   unit/linalg/amd_ordering_test.cpp
@@ -29,6 +33,7 @@ add_executable(granpile_tests
   cli/bad_scenarios_test.cpp
   cli/restart_test.cpp
   cli/run_outputs_test.cpp
+  cli/golden_test.cpp
 )
 target_link_libraries(granpile_tests PRIVATE granpile::core SuiteSparse::AMD GTest::gtest_main GTest::gmock)
 target_compile_definitions(granpile_tests PRIVATE

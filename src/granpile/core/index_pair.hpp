@@ -8,6 +8,7 @@ namespace granpile {
 struct IndexPair {
   std::uint32_t i = 0;  ///< lower index
   std::uint32_t j = 0;  ///< higher index
+  bool operator==(const IndexPair&) const = default;
 };
 
 }  // namespace granpile

@@ -22,7 +22,14 @@ void writeFileAtomically(const std::filesystem::path& path,
   temp += fmt::format(".tmp.{}", ::getpid());
   {
     std::ofstream out(temp, std::ios::binary | std::ios::trunc);
-    if (out) write(out);
+    try {
+      if (out) write(out);
+    } catch (...) {  // the file under its final name stays as it was, and no temporary is left
+      out.close();
+      std::error_code ignored;
+      std::filesystem::remove(temp, ignored);
+      throw;
+    }
     out.flush();
     if (!out) {
       const std::string reason = std::strerror(errno);

@@ -10,14 +10,14 @@
 
 namespace granpile {
 
-/// particles.csv: id,layer,fixed,x,z,angle,vx,vz,Sxx,Szz,Sxz,Szx.
+/// particles.csv: id,layer,fixed,x,z,angle,vx,vz,Sxx,Szz,Sxz,Szx,omega,shape.
 void writeParticlesCsv(TextStream& out, const ParticleStore& particles,
                        const PileAnalysis& analysis);
 
-/// contacts.csv: i,j,cx,cz,nx,nz,overlap,fn.
+/// contacts.csv: i,j,cx,cz,nx,nz,overlap,fn,area.
 void writeContactsCsv(TextStream& out, std::span<const Contact> contacts);
 
-/// rows.csv: row,index,x,X,Sxx,Szz,Sxz,Szx,Smax,Smin,phi_deg, one line per particle.
+/// rows.csv: row,index,x,X,Sxx,Szz,Sxz,Szx,Smax,Smin,phi_deg,angle, one line per particle.
 void writeRowsCsv(TextStream& out, const ParticleStore& particles, const PileAnalysis& analysis);
 
 }  // namespace granpile

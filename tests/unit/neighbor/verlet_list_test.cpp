@@ -44,14 +44,16 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> overlapsBruteForce(const Pa
 
 TEST(VerletList, SameContactsAsAllPairsOnRandomConfigurations) {
   std::mt19937 rng(12345);
+  std::size_t contacts = 0;
   for (int trial = 0; trial < 20; ++trial) {
     const ParticleStore p = randomDisks(rng, 400);
     VerletList list(0.1e-3);
     list.build(p);
     const auto expected = overlapsBruteForce(p);
-    EXPECT_FALSE(expected.empty());
     EXPECT_EQ(overlapsFromList(list, p), expected) << "trial " << trial;
+    contacts += expected.size();
   }
+  EXPECT_GT(contacts, 20u * 10u);  // the trials compared contacts, not empty lists
 }
 
 TEST(VerletList, StaysCorrectAfterMovesSmallerAndLargerThanTheSkin) {
@@ -103,6 +105,7 @@ TEST(PairBlocks, EveryPairLiesInItsBlockOrTheNextOne) {
   // The threaded scatter runs even blocks at once, then odd ones: it is race-free only if a
   // pair of block b touches no particle beyond block b+1.
   std::mt19937 rng(4242);
+  long checked = 0;
   for (int trial = 0; trial < 10; ++trial) {
     ParticleStore p = randomDisks(rng, 3000);
     // Number the particles along z, as the pile builder does, so partners are close in index.
@@ -125,9 +128,12 @@ TEST(PairBlocks, EveryPairLiesInItsBlockOrTheNextOne) {
         EXPECT_GE(pair.i, b * blocks.length);
         EXPECT_LT(pair.i, (b + 1) * blocks.length);
         EXPECT_LT(pair.j, (b + 2) * blocks.length);
+        ++checked;
       }
     }
+    EXPECT_GE(blocks.count(), 2u) << "one block tests nothing of the scatter";
   }
+  EXPECT_GT(checked, 10000);
 }
 
 }  // namespace

@@ -206,6 +206,7 @@ TEST(PolygonOverlap, ChordIsMinusTheAreaGradientForTranslationsOfB) {
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   const ConvexPolygon gon = ConvexPolygon::regular(12, 1.0, PolygonSize::Circumscribed, 0.0);
   const ConvexPolygon tri = ConvexPolygon::regular(3, 1.3, PolygonSize::Circumscribed, 0.0);
+  int overlapping = 0;
   for (int trial = 0; trial < 50; ++trial) {
     const double a0 = unit(rng) * kPi, a1 = unit(rng) * kPi;
     const Vec2 at{0.7 * unit(rng), 0.7 * unit(rng)};
@@ -214,11 +215,13 @@ TEST(PolygonOverlap, ChordIsMinusTheAreaGradientForTranslationsOfB) {
     };
     const PolygonOverlap o = overlapPolygons(placed(gon, {0, 0}, a0), placed(tri, at, a1));
     if (o.area == 0.0) continue;
+    ++overlapping;
     const double h = 1e-7;
     const Vec2 gradient{(area({h, 0}) - area({-h, 0})) / (2 * h),
                         (area({0, h}) - area({0, -h})) / (2 * h)};
     expectNear(gradient, -1.0 * perpendicular(o.chord), 1e-7, "gradient");
   }
+  EXPECT_GT(overlapping, 10);
 }
 
 TEST(PolygonOverlap, CornerPressedIntoASideGivesAnAreaGrowingAsDeltaSquared) {
