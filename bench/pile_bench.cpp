@@ -37,14 +37,14 @@ void gearStep(benchmark::State& state, const std::string& law) {
   const RunPlan plan = paperPlan(law, state.range(0));
   Simulation sim(plan.world, plan.settings);
   sim.advance(500);  // past the start, contacts closing
-  const long buildsBefore = sim.state().listBuilds;
+  const long buildsBefore = sim.neighbors().builds();
   for (auto _ : state) sim.advance(kSteps);
   const auto n = static_cast<double>(plan.world.particles.size());
   const auto steps = static_cast<double>(kSteps);
   state.counters["particles"] = n;
   // The list's (serial) builds per step within the timed steps.
   state.counters["list_builds_per_step"] =
-      benchmark::Counter(static_cast<double>(sim.state().listBuilds - buildsBefore) / steps,
+      benchmark::Counter(static_cast<double>(sim.neighbors().builds() - buildsBefore) / steps,
                          benchmark::Counter::kAvgIterations);
   state.counters["seconds_per_step"] = benchmark::Counter(
       steps, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
@@ -54,8 +54,8 @@ void gearStep(benchmark::State& state, const std::string& law) {
       benchmark::Counter(n * steps, benchmark::Counter::kIsIterationInvariantRate);
 }
 
-// The host's speed drifts by up to 1.5x within minutes (docs/performance.md), more than the
-// speed-up's own spread, so separate one- and two-thread runs cannot resolve it. Here each
+// A shared host's speed drifts within minutes by more than the speed-up's own spread, so
+// separate one- and two-thread runs cannot resolve it. Here each
 // iteration runs kSteps steps on one thread and kSteps on two, back to back, in alternating
 // order; the speed-up is the median of the pairs' ratios.
 void gearSpeedup(benchmark::State& state, const std::string& law) {
@@ -161,10 +161,12 @@ BENCHMARK_CAPTURE(timeToStatic, linear_fire, "linear", "fire")
 BENCHMARK_CAPTURE(timeToStatic, linear_newton, "linear", "newton")
     ->Arg(100)
     ->Arg(400)
+    ->Arg(1000)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(timeToStatic, hertz_newton, "hertz", "newton")
     ->Arg(100)
     ->Arg(400)
+    ->Arg(1000)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(timeToStatic, polygon_md, "polygon", "md")
     ->Arg(100)

@@ -4,7 +4,7 @@
 /// Design note: with threads, a half list cannot scatter each pair's force to both particles
 /// at once without races, and per-thread force buffers would make the order of the sums, so the
 /// rounding, depend on the number of threads. Gathering per particle from a pair-force array
-/// avoids both but doubled the memory traffic of the step (measured 2x slower on one core).
+/// avoids both but doubles the memory traffic of the step.
 /// Instead: with pairs sorted by i, and particles numbered so that partners are close in index
 /// (the pile is numbered layer by layer), cut the particles into blocks at least as long as the
 /// largest j - i. Pair k's particles then lie in block(i) or the block after it, so all even

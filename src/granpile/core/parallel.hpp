@@ -10,7 +10,7 @@
 namespace granpile {
 
 /// Loops shorter than this run on one thread, outside any OpenMP region: below it, opening a
-/// parallel region costs more than the loop (an L = 100 pile steps ~30 % faster this way).
+/// parallel region costs more than the loop.
 /// Results never depend on it: every threaded loop in granpile is elementwise or ordered.
 inline constexpr std::ptrdiff_t kMinParallelLoop = 8192;
 

@@ -8,8 +8,8 @@
 /// in the symmetric displacements (R u = u) and the antisymmetric ones (R u = -u), each block
 /// about half of H. Newton's steps from a symmetric state then stay symmetric, so they can be
 /// solved on the symmetric block alone, and H is positive definite exactly when both blocks are
-/// (newton_relax.cpp). A factorisation of half the unknowns takes 0.35-0.4 of the work of the
-/// whole (docs/performance.md).
+/// (relax/newton_relax.hpp). A factorisation of half the unknowns takes well under half the work
+/// of the whole.
 ///
 /// The unknowns are those of PileEnergy: (ux, uz) of each mobile particle, in index order.
 

@@ -25,8 +25,8 @@ std::array<double, 3> contactBlock(Vec2 n, double dist, double f, double stiffne
           stiffness * n.z * n.z - geometric * (1.0 - n.z * n.z)};
 }
 
-// A part of the Hessian's values holds at least this many entries: below it, at L = 100, a
-// second thread cost more than it saved (docs/performance.md).
+// A part of the Hessian's values holds at least this many entries: below it a second thread
+// costs more than it saves.
 constexpr long kMinHessianPart = 65536;
 
 }  // namespace
@@ -171,8 +171,8 @@ Eigen::VectorXd PileEnergy::gradient(const Eigen::VectorXd& u, std::span<const I
 }
 
 HessianPattern PileEnergy::hessianPattern(std::span<const IndexPair> pairs) const {
-  // Written in compressed form at once: a triplet list and setFromTriplets took three times the
-  // matrix's memory (920 MB at L = 3000, while the last factor was still held). Grain k's two
+  // Written in compressed form at once: a triplet list and setFromTriplets would take three times
+  // the matrix's memory, while the last factor is still held. Grain k's two
   // columns hold its own block, then the blocks of its partners with higher unknowns, ascending;
   // each block's slots are known as it is written.
   const std::size_t grains = mobile_.size();
@@ -316,8 +316,8 @@ void PileEnergy::placeBlocks(std::span<const IndexPair> pairs, const MirrorBasis
 
 // One part per thread, of about equal numbers of entries, and none below kMinHessianPart
 // entries. The pairs that write to a part are then a short range of a Verlet list (sorted by
-// i, in a pile numbered layer by layer, whose columns follow the grains): at L = 1500 the two
-// ranges overlap by 0.6 % of the list. A list in another order, whose ranges would add up
+// i, in a pile numbered layer by layer, whose columns follow the grains), and the two ranges
+// overlap by a small fraction of the list. A list in another order, whose ranges would add up
 // to more than twice its length, gets one part.
 void PileEnergy::cutIntoParts(std::span<const IndexPair> pairs, HessianPattern& h) const {
   const auto entries = static_cast<long>(h.lower.nonZeros());

@@ -40,8 +40,8 @@ namespace granpile {
 /// pair, touching or not, so that it changes only with the neighbour list; each 2x2 block's
 /// place in the value array is found once, and refilling the values is one pass over the pairs.
 /// The same for the block P^T H P of a mirror basis (mirror_symmetry.hpp), written straight from
-/// the pairs: each block entry then has a factor, and the whole H is never stored (at L = 3000 it
-/// and its projection's maps held about 470 MB).
+/// the pairs: each block entry then has a factor, and the whole H, with the maps of its
+/// projection, is never stored.
 struct HessianPattern {
   HessianPattern() = default;
   ~HessianPattern() = default;

@@ -1,6 +1,7 @@
 #pragma once
 /// TextStream: text formatted into a buffer that is passed on to a file a few MiB at a time, so
-/// that a large output file (at L = 3000 contacts.csv is 584 MB) never sits whole in memory.
+/// that a large output file (contacts.csv of a million-grain pile is over half a gigabyte) never
+/// sits whole in memory.
 
 #include <cstddef>
 #include <iterator>

@@ -2,10 +2,9 @@
 /// fillOrdering: the fill-reducing order of a sparse Cholesky factorisation, by minimum degree
 /// (amd_ordering.hpp) or by METIS's nested dissection.
 ///
-/// On the Hessian of a whole paper pile both give the same work (8.1e9 flops at L = 1000). On its
-/// mirror-symmetric half (mirror_symmetry.hpp) AMD's order takes 2.5 times the work of METIS's at
-/// L = 1000 (7.3e9 against 3.0e9 flops) and 1.8 times at L = 400, and 0.85 of it at L = 100; there
-/// METIS takes about 0.45 s at L = 1000 against AMD's 30-60 ms (docs/performance.md).
+/// On the Hessian of a whole paper pile both give about the same work. On its mirror-symmetric half
+/// (energy/mirror_symmetry.hpp) AMD's order takes far more work than METIS's in large piles and a
+/// little less in small ones, where METIS's own time, many times AMD's, does not pay.
 
 #include <vector>
 

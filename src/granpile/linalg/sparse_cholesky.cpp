@@ -16,8 +16,7 @@ namespace {
 using SparseMatrix = Eigen::SparseMatrix<double>;
 
 // SuiteSparse's orderings as Eigen's (fill_ordering.hpp): AMD gives the same fill as Eigen's own
-// AMDOrdering, but Eigen's forms A + A^T first, which made its analysis 7x slower (7.6 ms against
-// 1.1 ms on the L = 100 Hessian, 92 against 17 ms at L = 400).
+// AMDOrdering, but Eigen's forms A + A^T first, which makes its analysis several times slower.
 template <FillOrdering kind>
 struct SuiteSparseOrdering {
   // `a`: the whole symmetric pattern, compressed (Eigen's SimplicialCholeskyBase::ordering).

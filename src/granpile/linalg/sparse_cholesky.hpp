@@ -6,8 +6,7 @@
 /// every pivot D > 0, Sylvester's inertia), and CHOLMOD's supernodal LL^T from SuiteSparse, which
 /// runs dense BLAS kernels on blocks of columns (positive definite when it runs to the last
 /// column), from 20 000 unknowns on two halves at once (supernodal_halves.hpp). The supernodal
-/// one pays only for large factors: on the L = 1000 pile's Hessian it is 2x faster, on the
-/// L = 100 one 1.3-1.6x slower (docs/performance.md).
+/// one pays only for large factors; on small ones the simplicial one is faster.
 
 #include <Eigen/Core>
 #include <Eigen/SparseCore>

@@ -69,16 +69,6 @@ namespace {
 
 using SparseMatrix = Eigen::SparseMatrix<double>;
 
-cholmod_dense vectorView(Eigen::VectorXd& v) {
-  cholmod_dense d{};
-  d.nrow = d.d = d.nzmax = static_cast<std::size_t>(v.size());
-  d.ncol = 1;
-  d.x = v.data();
-  d.xtype = CHOLMOD_REAL;
-  d.dtype = CHOLMOD_DOUBLE;
-  return d;
-}
-
 void check(const cholmod_common& c) {
   if (c.status == CHOLMOD_OUT_OF_MEMORY) throw std::bad_alloc();
   if (c.status < CHOLMOD_OK) {
@@ -97,9 +87,9 @@ struct SupernodalHalves::Half {
     c.postorder = 0;                         // which would mix interior and separator
     c.supernodal = CHOLMOD_SUPERNODAL;
     // Supernodes amalgamated up to 8, 32 and 128 columns with at most 80, 20 and 5 % added
-    // zeros, twice CHOLMOD's own (4, 16, 48; 80, 10, 5 %): on a Zen 2 host an L = 1000 run
-    // takes 0.88 of the time and L = 3000 0.92, for 7 % more memory, and L = 400 is the same
-    // (on an AVX-512 one they were as fast as larger ones, which hold more: docs/performance.md).
+    // zeros, twice CHOLMOD's own (4, 16, 48; 80, 10, 5 %): larger dense blocks keep the BLAS
+    // kernels busier for a few percent more memory, and still larger ones hold more without
+    // running faster.
     c.nrelax[0] = 8;
     c.nrelax[1] = 32;
     c.nrelax[2] = 128;
@@ -181,8 +171,7 @@ struct SupernodalHalves::Half {
       }
     } else {
       singleFactor.release();
-      // CHOLMOD's copy of the submatrix's values, for this factorisation only (90 MB at
-      // L = 3000).
+      // CHOLMOD's copy of the submatrix's values, for this factorisation only.
       std::vector<double> values(rows.size());
       for (std::size_t k = 0; k < values.size(); ++k) values[k] = lower.valuePtr()[source[k]];
       cholmod_sparse a = lowerView(size(), columns.data(), rows.data(), values.data());
@@ -240,7 +229,7 @@ struct SupernodalHalves::Half {
       b = y.cast<double>();
       return b;
     }
-    cholmod_dense view = vectorView(b);
+    cholmod_dense view = Eigen::viewAsCholmod(b);
     cholmod_dense* x = cholmod_solve(system, factor, &view, &c);
     check(c);
     Eigen::VectorXd result =
@@ -279,9 +268,8 @@ void SupernodalHalves::analyse(const SparseMatrix& lower, std::span<const std::i
   halves_.push_back(std::make_unique<Half>());
   // Each half's interior in the order the ordering gives the whole matrix: eliminated in that
   // order, with the separator last, the interior fills no more than in the whole factor; the
-  // separator's dense block, in both halves, adds the rest (with AMD at L = 1000 14 % more work
-  // than the whole factor, against 45 % with AMD on each half alone, 40 % more in one mirror half
-  // than in the other).
+  // separator's dense block, in both halves, adds the rest (much less than AMD on each half alone
+  // would add).
   const std::vector<int> order =
       fillOrdering(ordering_, n, lower.outerIndexPtr(), lower.innerIndexPtr());
   std::vector<std::vector<int>> interior(2);
@@ -309,8 +297,7 @@ void SupernodalHalves::analyse(const SparseMatrix& lower, std::span<const std::i
 
 // Every CHOLMOD call runs inside parallelTasks, whose tasks keep OpenMP inactive: CHOLMOD 3 runs
 // loops of its supernodal factorisation on 4 OpenMP threads, a number compiled into the library
-// (CHOLMOD_OMP_NUM_THREADS), which on two cores wait for each other (the L = 100 Hessian took
-// 4.8 ms instead of 2.3 ms, the L = 400 one 171 ms instead of 103 ms: docs/performance.md).
+// (CHOLMOD_OMP_NUM_THREADS), which on two cores wait for each other and take up to twice as long.
 //
 // H is positive definite only if both halves are, so a half that fails stops the other one
 // (dpotrf_ above), or, one after the other, the other one does not start: the factorisations
@@ -339,7 +326,7 @@ bool SupernodalHalves::factorise(const SparseMatrix& lower, bool single) {
   }
   for (const auto& half : halves_) {
     schur_ += half->product;
-    half->product = Eigen::MatrixXd();  // 16 MB each at L = 3000, until the next factorisation
+    half->product = Eigen::MatrixXd();  // not held until the next factorisation
   }
   const int n = static_cast<int>(ns);
   int info = 0;

@@ -19,7 +19,7 @@ void VerletList::build(const ParticleStore& particles) {
   builtAt_.assign(particles.position.begin(), particles.position.end());
   ++builds_;
   buildPairs(particles);
-  // The list grew by doubling: up to half of its room may be empty (at L = 3000 about 30 MB).
+  // The list grew by doubling: up to half of its room may be empty.
   if (pairs_.capacity() > pairs_.size() + pairs_.size() / 2) pairs_.shrink_to_fit();
   blocks_ = PairBlocks::of(pairs_, n);
 }

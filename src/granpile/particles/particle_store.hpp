@@ -47,8 +47,8 @@ struct ParticleStore {
   /// The polygon shape of particle i (isPolygon(i) must hold).
   const ConvexPolygon& polygonOf(std::size_t i) const { return shapes[shapeIndex[i]]; }
 
-  /// Room for n particles: a store grown by doubling holds up to twice what it needs (at
-  /// L = 3000 about 70 MB more, for as long as the run).
+  /// Room for n particles: a store grown by doubling holds up to twice what it needs, for as
+  /// long as the run.
   void reserve(std::size_t n) {
     position.reserve(n);
     angle.reserve(n);

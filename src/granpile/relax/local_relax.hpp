@@ -3,9 +3,9 @@
 /// the pile held.
 ///
 /// Near the end of a large pile's Newton iteration its contacts open one after another along a
-/// lattice line, two to four per iteration, like a crack that runs (docs/performance.md): each
+/// lattice line, two to four per iteration, like a crack that runs: each
 /// whole-pile step sees the contacts its last step opened, and the load they shed opens the next
-/// ones. At L = 3000 each such step costs a factorisation of the whole Hessian. Here the grains
+/// ones, and each such step costs a factorisation of the whole Hessian. Here the grains
 /// within a few diameters of the changed contacts take Newton steps of their own, on their block
 /// of H with every other grain held, at the cost of a small factorisation each: the crack runs to
 /// its end, and the pile's next step sees that.

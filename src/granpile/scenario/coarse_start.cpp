@@ -114,7 +114,7 @@ std::vector<CoarsePileSolve> startFrom(RunPlan& plan, const CoarseCheck& onCheck
   // compressed contacts' sideways softening, f/r, to the stiffness of the pile's softest
   // deformations, about k (d0/L)^2: on (design overlap / d0) L^2. The smaller pile keeps that
   // number (s^2 times the overlap) where it can, so that its contacts open where those of pile L
-  // do (docs/performance.md: at L = 1000 the regions that stay open at L = 500 collapse).
+  // do (otherwise regions that stay open in the smaller pile collapse in pile L).
   const double s = static_cast<double>(plan.pile.bottomCount) / coarseL;
   spec.contact.stiffness.reset();
   spec.contact.maxOverlap =

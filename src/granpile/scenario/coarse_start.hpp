@@ -14,12 +14,11 @@
 ///
 /// Pile L/2 ends at a verified minimum, as pile L does (relax/newton_relax.cpp): pile L never
 /// starts from a saddle. The piles below it skip that check and its saddle escapes, since their
-/// states only start the next smaller pile (at L = 3000 the escapes and re-convergences of piles
-/// 375 to 1500 had been about 150 of the 267 s of the smaller piles: docs/performance.md).
+/// states only start the next smaller pile (their escapes and re-convergences would be a large
+/// part of the smaller piles' time).
 ///
 /// Newton's iterations are spent finding which contacts open and close; from this estimate
-/// fewer are needed (at L = 400: 7 instead of 13 for the linear law, 8 instead of 24 for Hertz;
-/// at L = 1000 18-25 instead of a crawl of 52-57; docs/performance.md).
+/// far fewer are needed than from the lattice (docs/performance.md).
 
 #include <functional>
 #include <vector>

@@ -17,7 +17,7 @@ namespace {
 // Tunable constants of the derived defaults (docs/physics.md explains each).
 constexpr double kDefaultDampingRatio = 0.2;
 constexpr double kStepsPerContact = 50.0;       // dt = t_c / 50
-constexpr double kGlobalDampingPerOmega = 1.5;  // measured best on the L = 100 piles
+constexpr double kGlobalDampingPerOmega = 1.5;  // the best of those tried on the paper piles
 constexpr double kRampPeriods = 0.5;            // ramp over half a period pi/omega_1
 constexpr long kMinKeRisingChecks = 50;         // the KE-rising abort's least window
 constexpr double kLatticeModeFactor = 6.0;      // omega_max^2 <= 6 k_lin/m on the lattice

@@ -165,7 +165,7 @@ void writeRunOutputs(const std::filesystem::path& dir, const RunOutcome& o) {
     files.emplace_back("polygons.vtu",
                        [&](TextStream& out) { writePolygonsVtu(out, o.particles, o.analysis); });
   }
-  // Formatting the numbers is most of the time (L = 1000: 1.3 s for 115 MB on one thread), and
+  // Formatting the numbers is most of the time, and
   // the files are independent: one per thread. An exception may not leave an OpenMP thread, so
   // each task keeps its own, and the first one is rethrown.
   std::vector<std::exception_ptr> failures(files.size());
