@@ -69,6 +69,12 @@ void NewtonRelaxer::restore(const RelaxState& s) {
 void NewtonRelaxer::setUp() {
   ParticleStore& p = system_.world.particles;
   const World& w = system_.world;
+  // Each relax() starts afresh from the pile as it stands.
+  report_ = NewtonReport{};
+  reason_.clear();
+  retiredFactorisations_ = retiredCgIterations_ = 0;
+  hPattern_ = patternFactorised_ = -1;
+  factorisationsSeen_ = changedForCg_ = 0;
   // A pile that is its own mirror image is solved in its symmetric displacements while its
   // state stays symmetric: its images are first made exact.
   if (settings_.newton.mirror) {
@@ -501,7 +507,22 @@ RelaxResult NewtonRelaxer::finish(RelaxEnding ending) {
   report_.cgIterations = retiredCgIterations_ + solver_->cgIterations();
   report_.mirrorSymmetric = symmetric_.has_value();
   result.newton = report_;
+  releaseWork();
   return result;
+}
+
+// The factor, the Hessian and the energies are given back before the caller analyses the pile
+// and writes its outputs, so that they do not add to that peak of memory.
+void NewtonRelaxer::releaseWork() {
+  solver_.reset();
+  h_ = HessianPattern{};
+  linear_.reset();
+  exact_.reset();
+  energy_ = nullptr;
+  symmetric_.reset();
+  mirror_.reset();
+  for (Eigen::VectorXd* v : {&x_, &xFactorised_, &reducedMass_, &pairWeight_}) v->resize(0);
+  std::vector<char>().swap(closedAtX_);
 }
 
 }  // namespace granpile

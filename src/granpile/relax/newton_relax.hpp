@@ -94,6 +94,7 @@ class NewtonRelaxer final : public Relaxer {
   bool fewContactsChanged();
   void relaxNearChanges(const std::vector<char>& closedBefore, double residual);
   RelaxResult finish(RelaxEnding ending);
+  void releaseWork();
 
   NewtonStart start_;
   NewtonReport report_;
