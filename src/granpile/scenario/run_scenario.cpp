@@ -170,11 +170,11 @@ void writeRunOutputs(const std::filesystem::path& dir, const RunOutcome& o) {
   // each task keeps its own, and the first one is rethrown.
   std::vector<std::exception_ptr> failures(files.size());
   parallelTasks(static_cast<int>(files.size()), [&](int k) {
-    const auto& [name, text] = files[static_cast<std::size_t>(k)];
+    const auto& file = files[static_cast<std::size_t>(k)];
     try {
-      writeFileAtomically(dir / name, [&](std::ostream& file) {
-        TextStream out(file);
-        text(out);
+      writeFileAtomically(dir / file.first, [&](std::ostream& stream) {
+        TextStream out(stream);
+        file.second(out);
       });
     } catch (...) {
       failures[static_cast<std::size_t>(k)] = std::current_exception();
