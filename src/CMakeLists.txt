@@ -32,6 +32,7 @@ add_library(granpile_core STATIC
   granpile/analysis/stress.cpp
   granpile/analysis/pile_analysis.cpp
   granpile/io/atomic_file.cpp
+  granpile/io/input_file.cpp
   granpile/io/csv_tables.cpp
   granpile/io/vtk_files.cpp
   granpile/io/checkpoint.cpp

@@ -2,7 +2,9 @@
 // line on stderr, and leaves the output folder exactly as it was.
 
 #include <gmock/gmock.h>
+#include <sys/stat.h>
 
+#include <chrono>
 #include <string>
 #include <vector>
 
@@ -126,7 +128,8 @@ TEST_F(BadScenarios, MissingFileAndOutputFolderProblems) {
   Invocation r =
       granpile("run " + (dir_ / "missing.toml").string() + " --out " + (dir_ / "never").string());
   EXPECT_EQ(r.status, 2);
-  EXPECT_THAT(r.stderrText, testing::HasSubstr("missing.toml: cannot open"));
+  EXPECT_THAT(r.stderrText,
+              testing::HasSubstr("missing.toml: cannot read the scenario file: No such file"));
   EXPECT_FALSE(fs::exists(dir_ / "never"));
 
   write("ok.toml", "[pile]\nL = 10\n");
@@ -135,6 +138,46 @@ TEST_F(BadScenarios, MissingFileAndOutputFolderProblems) {
   EXPECT_EQ(r.status, 2);
   EXPECT_THAT(r.stderrText, testing::HasSubstr("exists and is not a folder"));
   EXPECT_EQ(readFile(dir_ / "a-file"), "not a folder");
+}
+
+// A scenario or checkpoint that is not a regular file of bounded size is refused at once, naming
+// it, and nothing is written: a directory, a FIFO (which would block), an endless device, a file
+// the kernel cannot read, and a file over the size read.
+TEST_F(BadScenarios, InputsThatAreNotRegularFilesAreRefusedAtOnce) {
+  const fs::path fifo = dir_ / "fifo.toml";
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  const fs::path large = dir_ / "large.toml";
+  std::ofstream(large) << "# " << std::string((std::size_t{16} << 20) + 1, 'x') << "\n";
+  struct Input {
+    std::string path, asScenario, asCheckpoint;
+  };
+  const std::vector<Input> inputs = {
+      {dir_.string(), "it is a directory", "it is a directory"},
+      {fifo.string(), "it is a FIFO", "it is a FIFO"},
+      {"/dev/urandom", "it is a character device", "it is a character device"},
+      {"/proc/self/mem", "cannot read the scenario file", "cannot read the checkpoint"},
+      {large.string(), "more than the 16777216", "not a granpile checkpoint"},
+  };
+  long checked = 0;
+  for (const Input& input : inputs) {
+    for (const bool resume : {false, true}) {
+      const fs::path out = dir_ / "out";
+      const std::string args =
+          (resume ? "run --resume " : "run ") + input.path + " --out " + out.string();
+      const auto start = std::chrono::steady_clock::now();
+      const Invocation r = granpile(args);
+      const double seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      EXPECT_EQ(r.status, 2) << args << ": " << r.stderrText;
+      EXPECT_THAT(r.stderrText, testing::HasSubstr(input.path)) << args;
+      EXPECT_THAT(r.stderrText, testing::HasSubstr(resume ? input.asCheckpoint : input.asScenario))
+          << args;
+      EXPECT_LT(seconds, 10.0) << args;
+      EXPECT_FALSE(fs::exists(out)) << args;
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 10);
 }
 
 }  // namespace

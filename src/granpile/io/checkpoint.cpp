@@ -10,6 +10,7 @@
 
 #include "granpile/core/errors.hpp"
 #include "granpile/io/atomic_file.hpp"
+#include "granpile/io/input_file.hpp"
 
 namespace granpile {
 namespace {
@@ -198,9 +199,8 @@ void writeCheckpoint(const std::filesystem::path& path, const Checkpoint& c) {
 
 Checkpoint readCheckpoint(const std::filesystem::path& path) {
   const std::string name = path.string();
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(fmt::format("{}: cannot open the checkpoint", name));
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  // A checkpoint holds a few arrays per particle: a bound far above any pile's.
+  const std::string bytes = readInputFile(path, "checkpoint", std::size_t{8} << 30);
   if (bytes.size() < kHeaderSize || std::memcmp(bytes.data(), kMagic, sizeof(kMagic)) != 0) {
     throw InputError(fmt::format("{}: not a granpile checkpoint", name));
   }

@@ -5,11 +5,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <sstream>
 #include <string_view>
 
 #include "granpile/core/errors.hpp"
+#include "granpile/io/input_file.hpp"
 #include "granpile/scenario/scenario_schema.hpp"
 
 namespace granpile {
@@ -147,11 +147,7 @@ ScenarioSpec parseScenarioText(std::string_view text, const std::string& sourceN
 }
 
 ScenarioSpec parseScenarioFile(const std::string& path, const std::vector<std::string>& overrides) {
-  std::ifstream in(path);
-  if (!in) throw InputError(fmt::format("{}: cannot open the scenario file", path));
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return parseScenarioText(buffer.str(), path, overrides);
+  return parseScenarioText(readInputFile(path, "scenario file"), path, overrides);
 }
 
 }  // namespace granpile

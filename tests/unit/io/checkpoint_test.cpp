@@ -115,7 +115,8 @@ TEST(Checkpoint, DamagedOrForeignFilesAreRefusedWithTheReason) {
   EXPECT_THAT(refusal(bad), HasSubstr("checksum mismatch"));
   writeBytes(bad, "not a checkpoint at all, just some text that is long enough");
   EXPECT_THAT(refusal(bad), HasSubstr("not a granpile checkpoint"));
-  EXPECT_THAT(refusal(scratch("missing.gpck")), HasSubstr("cannot open"));
+  EXPECT_THAT(refusal(scratch("missing.gpck")),
+              HasSubstr("missing.gpck: cannot read the checkpoint: No such file"));
   fs::remove(file);
   fs::remove(bad);
 }
