@@ -9,6 +9,7 @@
 #include <CLI/CLI.hpp>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <filesystem>
 #include <optional>
@@ -212,25 +213,38 @@ void setUpProcess() {
   granpile::setUpBlas();
 }
 
+// A number of seconds: CLI11's NonNegativeNumber lets NaN and infinity through.
+const CLI::Validator finiteNonNegative(
+    [](const std::string& text) {
+      double value = 0.0;
+      if (!CLI::detail::lexical_cast(text, value) || !std::isfinite(value) || value < 0.0) {
+        return "must be a finite number of seconds >= 0 (got " + text + ")";
+      }
+      return std::string();
+    },
+    "SECONDS >= 0");
+
 CLI::App* addRunCommand(CLI::App& app, RunOptions& options) {
   CLI::App* run = app.add_subcommand("run", "relax a scenario's pile and write its outputs");
   run->add_option("SCENARIO", options.scenario, "scenario file (TOML)");
   run->add_option("--out", options.out, "output folder")->required();
-  run->add_option("--set", options.overrides, "override a scenario key, e.g. --set contact.e=0.5");
+  // One value per --set, so that a --set before the scenario does not take the scenario too.
+  run->add_option("--set", options.overrides, "override a scenario key, e.g. --set contact.e=0.5")
+      ->allow_extra_args(false);
   run->add_option("--resume", options.resume, "continue the run saved in this checkpoint");
   run->add_option(
          "--threads", options.threads,
          "OpenMP threads (default: OMP_NUM_THREADS or all cores); results do not depend on it")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Range(1L, granpile::kMaxThreadsPerLevel));
   run->add_option("--checkpoint", options.checkpoint,
                   "checkpoint file (default OUT/checkpoint.gpck)");
   run->add_option("--checkpoint-every", options.checkpointEvery,
                   "write a checkpoint every this many seconds of wall-clock time")
-      ->check(CLI::NonNegativeNumber);
+      ->check(finiteNonNegative);
   run->add_option("--progress-every", options.progressEvery,
                   "a progress line at most every this many seconds, 0: at every check (default: "
                   "0.2, redrawn in place, on a terminal; 30 otherwise)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(finiteNonNegative);
   run->add_flag_callback(
       "--help-scenario",
       [] {

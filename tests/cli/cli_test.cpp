@@ -131,6 +131,34 @@ TEST_F(Cli, AnyOmpNumThreadsRunsAndReportsARealThreadCount) {
   EXPECT_EQ(checked, 12);
 }
 
+// Options: a --set before the scenario takes one value and leaves the scenario; thread counts and
+// seconds out of range are refused with the range, NaN and infinity included.
+TEST_F(Cli, OptionsTakeTheirOwnValuesAndRefuseWhatIsOutOfRange) {
+  const fs::path scenario = write("small.toml", kSmallPile);
+  ASSERT_EQ(
+      runGranpile("run --set pile.L=11 " + scenario.string() + " --out " + (dir_ / "out").string()),
+      0);
+  const auto summary = nlohmann::json::parse(readFile(dir_ / "out/summary.json"));
+  EXPECT_EQ(summary["scenario"]["pile"]["L"], 11);
+  long checked = 0;
+  for (const std::string bad : {"--threads 0", "--threads 5000", "--checkpoint-every nan",
+                                "--checkpoint-every -1", "--progress-every inf"}) {
+    const std::string cmd = std::string(GRANPILE_BINARY) + " run " + scenario.string() + " " + bad +
+                            " --out " + (dir_ / "bad").string() + " 2>" +
+                            (dir_ / "err.txt").string();
+    const int status = std::system(cmd.c_str());
+    EXPECT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 2) << bad;
+    const std::string err = readFile(dir_ / "err.txt");
+    EXPECT_TRUE(err.find("not in range 1 to 1024") != std::string::npos ||
+                err.find("must be a finite number of seconds >= 0") != std::string::npos)
+        << bad << ": " << err;
+    EXPECT_LT(err.size(), 200u) << bad;  // one line, no 300-digit bound
+    EXPECT_FALSE(fs::exists(dir_ / "bad")) << bad;
+    ++checked;
+  }
+  EXPECT_EQ(checked, 5);
+}
+
 TEST_F(Cli, StepLimitWritesOutputsMarkedNotConvergedAndExits3) {
   const fs::path scenario = write("short.toml", "[pile]\nL = 10\n[relax]\nmax_steps = 50\n");
   EXPECT_EQ(runGranpile("run " + scenario.string() + " --out " + (dir_ / "out").string()), 3);
