@@ -330,13 +330,13 @@ int main(int argc, char** argv) {
     if (*reproduce) return reproduceCommand(reproduceOptions.out, reproduceOptions.scenarios);
     return plotCommand(plotOptions);
   } catch (const InputError& e) {
-    fmt::print(stderr, "granpile: error: {}\n", e.what());
+    fmt::print(stderr, "granpile: error: {}\n", granpile::printable(e.what()));
     return kExitInput;
   } catch (const granpile::SimulationError& e) {
-    fmt::print(stderr, "granpile: simulation failed: {}\n", e.what());
+    fmt::print(stderr, "granpile: simulation failed: {}\n", granpile::printable(e.what()));
     return kExitSimulation;
   } catch (const std::exception& e) {
-    fmt::print(stderr, "granpile: error: {}\n", e.what());
+    fmt::print(stderr, "granpile: error: {}\n", granpile::printable(e.what()));
     return 1;
   }
 }

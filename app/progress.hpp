@@ -6,11 +6,16 @@
 #include <chrono>
 #include <cstdio>
 #include <string>
+#include <string_view>
 
 #include "granpile/relax/relax_settings.hpp"
 #include "granpile/relax/simulation.hpp"
 
 namespace granpile {
+
+/// `text` with every control character (a terminal's escape sequences among them) written as
+/// \xNN, so that what a scenario says cannot act on the user's terminal.
+std::string printable(std::string_view text);
 
 /// Receives every StateCheck of a run and reports it.
 class ProgressReporter {

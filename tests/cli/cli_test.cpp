@@ -159,6 +159,22 @@ TEST_F(Cli, OptionsTakeTheirOwnValuesAndRefuseWhatIsOutOfRange) {
   EXPECT_EQ(checked, 5);
 }
 
+// What a scenario says reaches the terminal without its control characters: an escape sequence
+// in `name` is printed as \x1b, never as the byte itself.
+TEST_F(Cli, ControlCharactersOfAScenarioAreNotSentToTheTerminal) {
+  const fs::path scenario =
+      write("named.toml", std::string("name = \"red\\u001b[31m bell\\u0007\"\n") + kSmallPile);
+  const std::string cmd = std::string(GRANPILE_BINARY) + " run " + scenario.string() + " --out " +
+                          (dir_ / "out").string() + " 2>" + (dir_ / "err.txt").string();
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  const std::string err = readFile(dir_ / "err.txt");
+  EXPECT_NE(err.find("red\\x1b[31m bell\\x07"), std::string::npos) << err;
+  EXPECT_EQ(err.find('\x1b'), std::string::npos);
+  EXPECT_EQ(err.find('\x07'), std::string::npos);
+  const auto summary = nlohmann::json::parse(readFile(dir_ / "out/summary.json"));
+  EXPECT_EQ(summary["scenario"]["name"], "red\x1b[31m bell\x07");  // the data keeps it as given
+}
+
 TEST_F(Cli, StepLimitWritesOutputsMarkedNotConvergedAndExits3) {
   const fs::path scenario = write("short.toml", "[pile]\nL = 10\n[relax]\nmax_steps = 50\n");
   EXPECT_EQ(runGranpile("run " + scenario.string() + " --out " + (dir_ / "out").string()), 3);
