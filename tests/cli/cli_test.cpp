@@ -175,6 +175,26 @@ TEST_F(Cli, ControlCharactersOfAScenarioAreNotSentToTheTerminal) {
   EXPECT_EQ(summary["scenario"]["name"], "red\x1b[31m bell\x07");  // the data keeps it as given
 }
 
+// Newton stops where it no longer gets closer to a target below the forces' round-off (exit 3,
+// with the reason, in about a hundred iterations rather than the step limit's millions), and
+// keeps the overlap limit every method keeps (exit 4).
+TEST_F(Cli, NewtonStopsWhenItStagnatesAndKeepsTheOverlapLimit) {
+  const fs::path scenario = write("newton.toml", "[pile]\nL = 30\n[relax]\nmethod = \"newton\"\n");
+  ASSERT_EQ(runGranpile("run " + scenario.string() + " --set relax.residual=1e-16 --out " +
+                        (dir_ / "floor").string()),
+            3);
+  const auto floor = nlohmann::json::parse(readFile(dir_ / "floor/summary.json"));
+  EXPECT_FALSE(floor["converged"].get<bool>());
+  EXPECT_NE(floor["aborted"].get<std::string>().find("stopped getting closer to static"),
+            std::string::npos);
+  EXPECT_LT(floor["newton"]["residuals"].size(), 300u);
+  ASSERT_EQ(runGranpile("run " + scenario.string() + " --set relax.abort_overlap=1e-5 --out " +
+                        (dir_ / "overlap").string()),
+            4);
+  const auto overlap = nlohmann::json::parse(readFile(dir_ / "overlap/summary.json"));
+  EXPECT_NE(overlap["aborted"].get<std::string>().find("relax.abort_overlap"), std::string::npos);
+}
+
 TEST_F(Cli, StepLimitWritesOutputsMarkedNotConvergedAndExits3) {
   const fs::path scenario = write("short.toml", "[pile]\nL = 10\n[relax]\nmax_steps = 50\n");
   EXPECT_EQ(runGranpile("run " + scenario.string() + " --out " + (dir_ / "out").string()), 3);

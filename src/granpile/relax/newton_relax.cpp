@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <utility>
 
@@ -13,19 +14,20 @@
 namespace granpile {
 namespace {
 
-constexpr double kCgResidual = 1e-2;               // conjugate gradients are tried below this,
-constexpr long kMaxChangedForCg = 12;              // after at most this many contact changes
-constexpr int kEnergyMemory = 5;                   // the non-monotone rule's reference energies
-constexpr double kSufficientDecrease = 1e-4;       // Armijo's constant
-constexpr int kMaxHalvings = 50;                   // a step shorter than 2^-50 of Newton's: give up
-constexpr double kNearlyLinear = 0.9;              // a whole step's fall over its slope: longer
-constexpr double kMaxExtension = 8.0;              // steps, up to this many Newton steps
-constexpr int kInverseIterations = 40;             // for the negative-curvature direction
-constexpr int kMaxEscapes = 20;                    // saddles left before the run gives up
-constexpr double kEscapeShiftStep = 16.0;          // the search for the escape's shift
-constexpr double kWarmStartResidual = 1e-3;        // the linear warm start stops here
-constexpr double kTouchingGap = 1e-6;              // gaps below this fraction of the skin: touching
-constexpr double kMirrorTolerance = 1e-9;          // images this close, in skins, are made exact
+constexpr double kCgResidual = 1e-2;          // conjugate gradients are tried below this,
+constexpr long kMaxChangedForCg = 12;         // after at most this many contact changes
+constexpr int kEnergyMemory = 5;              // the non-monotone rule's reference energies
+constexpr double kSufficientDecrease = 1e-4;  // Armijo's constant
+constexpr int kMaxHalvings = 50;              // a step shorter than 2^-50 of Newton's: give up
+constexpr double kNearlyLinear = 0.9;         // a whole step's fall over its slope: longer
+constexpr double kMaxExtension = 8.0;         // steps, up to this many Newton steps
+constexpr int kInverseIterations = 40;        // for the negative-curvature direction
+constexpr int kMaxEscapes = 20;               // saddles left before the run gives up
+constexpr double kEscapeShiftStep = 16.0;     // the search for the escape's shift
+constexpr double kWarmStartResidual = 1e-3;   // the linear warm start stops here
+constexpr double kTouchingGap = 1e-6;         // gaps below this fraction of the skin: touching
+constexpr long kStagnation = 100;          // iterations that do not halve the least residual: stop
+constexpr double kMirrorTolerance = 1e-9;  // images this close, in skins, are made exact
 constexpr long kSupernodalUnknowns = 10000;        // Factorisation::Auto: supernodal from here
 constexpr long kNestedDissectionUnknowns = 60000;  // the half pile's block ordered by METIS
 constexpr double kLocalResidual = 0.1;             // below this, a step that changed at most
@@ -75,6 +77,8 @@ void NewtonRelaxer::setUp() {
   retiredFactorisations_ = retiredCgIterations_ = 0;
   hPattern_ = patternFactorised_ = -1;
   factorisationsSeen_ = changedForCg_ = 0;
+  progressResidual_ = std::numeric_limits<double>::infinity();
+  progressIteration_ = 0;
   // A pile that is its own mirror image is solved in its symmetric displacements while its
   // state stays symmetric: its images are first made exact.
   if (settings_.newton.mirror) {
@@ -172,6 +176,7 @@ RelaxResult NewtonRelaxer::relax(const CheckCallback& onCheck) {
     const Eigen::VectorXd g = energy_->gradient(x_, system_.neighbors.pairs());
     const double residual = residualOf(g);
     report_.residuals.push_back(residual);
+    if (stagnated(residual)) return finish(RelaxEnding::StepLimit);
     if (energy_ != &*exact_ && residual < kWarmStartResidual) {
       energy_ = &*exact_;
       pi_ = energy_->energy(x_, system_.neighbors.pairs());
@@ -210,6 +215,23 @@ RelaxResult NewtonRelaxer::relax(const CheckCallback& onCheck) {
       return finish(RelaxEnding::Aborted);
     }
   }
+}
+
+// Whether the iteration has stopped getting closer to static: kStagnation iterations in a row
+// without halving the least residual seen, as at the round-off floor of the forces when the
+// target lies below it. Sets the reason.
+bool NewtonRelaxer::stagnated(double residual) {
+  if (residual < 0.5 * progressResidual_) {
+    progressResidual_ = residual;
+    progressIteration_ = static_cast<long>(report_.residuals.size());
+    return false;
+  }
+  if (static_cast<long>(report_.residuals.size()) - progressIteration_ < kStagnation) return false;
+  reason_ = fmt::format(
+      "the Newton iteration stopped getting closer to static: {} iterations did not halve the "
+      "residual {:.3g} (relax.residual = {:.3g} may lie below the round-off of the forces)",
+      kStagnation, progressResidual_, settings_.residual);
+  return true;
 }
 
 // The first step holds the contacts the start expects closed (pairsToHold) with the stiffness
@@ -501,6 +523,11 @@ RelaxResult NewtonRelaxer::finish(RelaxEnding ending) {
   result.ending = ending;
   result.reason = reason_;
   result.last = check();
+  // The limits every method keeps: a state with a runaway overlap is no static pile.
+  if (ending != RelaxEnding::Stopped && reason_.empty()) {
+    result.reason = system_.abortReason(result.last, settings_.abortOverlap);
+    if (!result.reason.empty()) result.ending = RelaxEnding::Aborted;
+  }
   report_.residualFromPositions = result.last.maxResidual;
   result.last.maxResidual = report_.residuals.back();
   report_.factorisations = factorisations();
