@@ -101,6 +101,11 @@ const std::vector<BadScenario>& badScenarios() {
       {"bad --set value", "", "--set pile.L=2: pile.L", "--set pile.L=2"},
       {"--set without value", "", "expected key=value", "--set pile.L"},
       {"--set unknown key", "", "unknown key 'pile.LL'", "--set pile.LL=10"},
+      {"huge grains", "", "pile.d0 makes the grain mass inf kg", "--set pile.d0=1e300"},
+      {"vanishing grains", "", "pile.d0 makes the grain mass 0 kg", "--set pile.d0=1e-300"},
+      {"huge gravity", "", "gravity.g makes the grain weight", "--set gravity.g=1e308"},
+      {"huge thickness", "", "pile.thickness makes the grain mass", "--set pile.thickness=1e300"},
+      {"vanishing time step", "", "relax.dt makes the time step 1e-200 s", "--set relax.dt=1e-200"},
   };
   return cases;
 }

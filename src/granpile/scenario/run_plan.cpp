@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <string>
+#include <vector>
 
 #include "granpile/contact/contact_law.hpp"
 #include "granpile/core/errors.hpp"
@@ -252,6 +254,88 @@ RelaxSettings relaxSettings(const ScenarioSpec& spec, const DerivedParameters& d
   return r;
 }
 
+// What double precision carries through a run: every derived quantity, in SI units, within these
+// bounds (products and powers of them stay finite and normal), or exactly 0 where that is allowed.
+constexpr double kSmallestDerived = 1e-150;
+constexpr double kLargestDerived = 1e150;
+
+struct Derived {
+  const char* what;
+  double value;
+  const char* unit;
+  bool mayBeZero;
+  std::vector<const char*> keys;  // the keys it comes from
+};
+
+// Refuses a scenario whose derived quantities are not finite or not representable, naming the
+// first given key they come from (each key's own range is only "> 0").
+void checkRepresentable(const std::vector<Derived>& quantities, const ScenarioSpec& spec,
+                        const Checker& check) {
+  for (const Derived& q : quantities) {
+    const double v = q.value;
+    const bool zeroOk = q.mayBeZero && v == 0.0;
+    if (zeroOk || (std::isfinite(v) && v >= kSmallestDerived && v <= kLargestDerived)) continue;
+    // The culprit: of the keys given, the one farthest from 1 in its SI value's magnitude.
+    const char* key = q.keys.front();
+    double farthest = -1.0;
+    for (const char* k : q.keys) {
+      const nlohmann::json value = findScenarioKey(k)->field.get(spec);
+      if (!check.given(k) || !value.is_number()) continue;
+      const double magnitude = std::abs(std::log10(std::abs(value.get<double>())));
+      if (magnitude > farthest) {
+        farthest = magnitude;
+        key = k;
+      }
+    }
+    std::string given;
+    for (const char* k : q.keys) {
+      if (check.given(k)) {
+        given += fmt::format("{}{} = {}", given.empty() ? "" : ", ", k,
+                             findScenarioKey(k)->field.get(spec).dump());
+      }
+    }
+    check.fail(key, fmt::format("makes the {} {:.4g} {}, which double precision cannot carry "
+                                "through a run (SI values from {:g} to {:g}); from {}",
+                                q.what, v, q.unit, kSmallestDerived, kLargestDerived, given));
+  }
+}
+
+const std::vector<const char*> kMassKeys = {"pile.d0", "pile.density", "pile.thickness"};
+
+void checkDerived(const DerivedParameters& d, const ScenarioSpec& spec, const Checker& check) {
+  const std::vector<const char*> contact = {
+      "contact.stiffness", "contact.modulus", "contact.max_overlap", "pile.d0", "pile.density",
+      "pile.thickness",    "gravity.g"};
+  std::vector<const char*> weight = kMassKeys;
+  weight.push_back("gravity.g");
+  checkRepresentable({{"grain mass", d.mass, "kg", false, kMassKeys},
+                      {"grain weight", d.mass * spec.gravity.g, "N", false, weight},
+                      {"design overlap", d.designOverlap, "m", false, contact},
+                      {"contact stiffness", d.linearStiffness, "N/m", false, contact},
+                      {"contact time", d.contactTime, "s", false, contact},
+                      {"slowest frequency", d.slowestFrequency, "rad/s", false, contact},
+                      {"contact damping",
+                       d.damping,
+                       "(SI)",
+                       true,
+                       {"contact.damping", "contact.viscosity", "contact.damping_ratio",
+                        "contact.restitution", "pile.d0"}}},
+                     spec, check);
+}
+
+void checkSettings(const RelaxSettings& r, const ScenarioSpec& spec, const Checker& check) {
+  checkRepresentable(
+      {{"time step", r.dt, "s", false, {"relax.dt", "pile.d0", "gravity.g"}},
+       {"global damping",
+        r.md.globalDamping,
+        "1/s",
+        true,
+        {"relax.global_damping", "pile.d0", "gravity.g"}},
+       {"gravity ramp", r.md.rampTime, "s", true, {"gravity.ramp_time", "pile.d0", "gravity.g"}},
+       {"Verlet skin", r.skin, "m", false, {"relax.skin", "pile.d0"}}},
+      spec, check);
+}
+
 }  // namespace
 
 RunPlan resolveRun(const ScenarioSpec& spec) {
@@ -273,7 +357,9 @@ RunPlan resolveRun(const ScenarioSpec& spec) {
     }
   }
   plan.derived = deriveParameters(spec, plan.pile, check);
+  checkDerived(plan.derived, spec, check);
   plan.settings = relaxSettings(spec, plan.derived, check);
+  checkSettings(plan.settings, spec, check);
   const DerivedParameters& d = plan.derived;
   plan.world.law = makeContactLaw(spec.contact.exponent, d.stiffness, d.damping, "contact.e");
   plan.world.gravity = spec.gravity.g;
