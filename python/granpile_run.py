@@ -24,14 +24,17 @@ class RunFolderError(Exception):
 def _read_csv(path, columns):
     if not os.path.isfile(path):
         raise RunFolderError(f"{path}: file not found")
-    with open(path, encoding="utf-8") as f:
-        header = f.readline().strip().split(",")
+    try:
+        with open(path, encoding="utf-8") as f:
+            header = f.readline().strip().split(",")
+    except UnicodeDecodeError:
+        raise RunFolderError(f"{path}: not a text file") from None
     if header != columns:
         raise RunFolderError(f"{path}: header is {','.join(header)!r}, "
                              f"expected {','.join(columns)!r}")
     try:
         data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
-    except ValueError as e:
+    except (ValueError, UnicodeDecodeError) as e:
         raise RunFolderError(f"{path}: malformed row ({e})") from None
     if data.size and data.shape[1] != len(columns):
         raise RunFolderError(f"{path}: rows have {data.shape[1]} columns, expected {len(columns)}")
@@ -51,7 +54,7 @@ class Run:
         try:
             with open(summary_path, encoding="utf-8") as f:
                 self.summary = json.load(f)
-        except json.JSONDecodeError as e:
+        except (json.JSONDecodeError, UnicodeDecodeError) as e:
             raise RunFolderError(f"{summary_path}: not valid JSON ({e})") from None
         missing = [k for k in SUMMARY_KEYS if k not in self.summary]
         if missing:

@@ -21,13 +21,29 @@ def main(argv):
                         help="also draw a stress map coloured by this field")
     parser.add_argument("--out", help="folder for the figures (default: the run folder)")
     args = parser.parse_args(argv)
-    out = args.out or args.run_dir
     try:
-        run = Run(args.run_dir)
-        run.row(args.row)
+        written = draw(args)
     except RunFolderError as e:
         print(f"granpile plot: error: {e}", file=sys.stderr)
         return 2
+    except UnicodeDecodeError as e:
+        print(f"granpile plot: error: {args.run_dir}: a file is not text ({e.reason})",
+              file=sys.stderr)
+        return 2
+    except OSError as e:
+        print(f"granpile plot: error: {e.filename or args.run_dir}: {e.strerror or e}",
+              file=sys.stderr)
+        return 2
+    for path in written:
+        print(f"granpile plot: wrote {path}", file=sys.stderr)
+    return 0
+
+
+def draw(args):
+    """Reads the run folder and writes its figures; returns their paths."""
+    run = Run(args.run_dir)
+    run.row(args.row)
+    out = args.out or args.run_dir
     os.makedirs(out, exist_ok=True)
     written = []
 
@@ -49,9 +65,7 @@ def main(argv):
         figures.draw_stress_field(fig, ax, run, args.field)
         ax.set_title(f"{figures.FIELDS[args.field][0]}, {run.label}")
         written += figures.save(fig, os.path.join(out, f"field_{args.field}"))
-    for path in written:
-        print(f"granpile plot: wrote {path}", file=sys.stderr)
-    return 0
+    return written
 
 
 if __name__ == "__main__":

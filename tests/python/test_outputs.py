@@ -181,6 +181,20 @@ class SmallRuns(unittest.TestCase):
         self.assertNotEqual(result.returncode, 0)
         self.assertIn("summary.json", result.stderr)
 
+    def test_plot_gives_one_line_for_a_binary_file_or_an_unwritable_folder(self):
+        def binary(path):
+            with open(path, "wb") as f:
+                f.write(b"\xff\xfe\x00 not text")
+        for name in ("rows.csv", "summary.json"):
+            result = granpile("plot", self.broken_copy(name, binary))
+            self.assertEqual(result.returncode, 2, result.stderr)
+            self.assertIn(name, result.stderr)
+            self.assertEqual(result.stderr.count("\n"), 1, result.stderr)
+        result = granpile("plot", os.path.join(self.tmp, "linear"), "--out", "/proc/no-such-folder")
+        self.assertEqual(result.returncode, 2, result.stderr)
+        self.assertIn("/proc/no-such-folder", result.stderr)
+        self.assertEqual(result.stderr.count("\n"), 1, result.stderr)
+
 
 if __name__ == "__main__":
     unittest.main()
