@@ -101,6 +101,7 @@ const std::vector<BadScenario>& badScenarios() {
       {"bad --set value", "", "--set pile.L=2: pile.L", "--set pile.L=2"},
       {"--set without value", "", "expected key=value", "--set pile.L"},
       {"--set unknown key", "", "unknown key 'pile.LL'", "--set pile.LL=10"},
+      {"--set of a table", "", "sets one key, not a table", "--set 'pile={L=10}'"},
       {"huge grains", "", "pile.d0 makes the grain mass inf kg", "--set pile.d0=1e300"},
       {"vanishing grains", "", "pile.d0 makes the grain mass 0 kg", "--set pile.d0=1e-300"},
       {"huge gravity", "", "gravity.g makes the grain weight", "--set gravity.g=1e308"},

@@ -112,6 +112,12 @@ void applyOverride(toml::table& root, ScenarioSpec& spec, const std::string& tex
   } catch (const toml::parse_error&) {
     parsed = toml::table{{"value", text.substr(eq + 1)}};  // a bare word is a string
   }
+  if (parsed.get("value")->is_table()) {
+    throw InputError(fmt::format(
+        "--set {}: sets one key, not a table (a table would replace the file's whole [{}]); "
+        "give each key on its own, e.g. --set {}.L=10",
+        text, key, key));
+  }
   toml::table* table = &root;
   std::size_t start = 0;
   for (std::size_t dot = key.find('.'); dot != std::string::npos; dot = key.find('.', start)) {
