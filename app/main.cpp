@@ -23,6 +23,7 @@
 #include "granpile/scenario/run_scenario.hpp"
 #include "granpile/scenario/scenario_parser.hpp"
 #include "granpile/scenario/scenario_schema.hpp"
+#include "output_folder.hpp"
 #include "progress.hpp"
 #include "python_runner.hpp"
 
@@ -31,6 +32,7 @@ namespace {
 constexpr int kExitInput = 2;
 constexpr int kExitNotConverged = 3;
 constexpr int kExitSimulation = 4;
+constexpr int kExitOutput = 5;
 constexpr int kExitSignalBase = 128;  // + signal number: 130 for SIGINT, 143 for SIGTERM
 
 std::atomic<int> gSignal{0};
@@ -43,19 +45,6 @@ using granpile::InputError;
 
 // The paper's piles run by `granpile reproduce`: scenario file stem = run folder name.
 const std::vector<std::string> kPaperRuns = {"linear", "hertz", "polygon"};
-
-// The output folder must be usable before any work starts; it is created only then.
-void prepareOutputFolder(const fs::path& dir) {
-  std::error_code ec;
-  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) {
-    throw InputError(fmt::format("--out {}: exists and is not a folder", dir.string()));
-  }
-  fs::create_directories(dir, ec);
-  if (ec) {
-    throw InputError(
-        fmt::format("--out {}: cannot create the folder ({})", dir.string(), ec.message()));
-  }
-}
 
 // Where and how often a run writes checkpoints.
 struct CheckpointPolicy {
@@ -149,6 +138,7 @@ struct RunOptions {
   double checkpointEvery = -1.0;
   double progressEvery = -1.0;  // negative: ProgressReporter's default
   int threads = 0;              // 0: OpenMP's default
+  bool force = false;           // replace an earlier run in the output folder
 };
 
 int runCommand(const RunOptions& o) {
@@ -168,7 +158,15 @@ int runCommand(const RunOptions& o) {
   const fs::path out = o.out;
   const CheckpointPolicy policy{
       o.checkpoint.empty() ? out / "checkpoint.gpck" : fs::path(o.checkpoint), o.checkpointEvery};
-  prepareOutputFolder(out);
+  std::vector<fs::path> inputs = {o.resume.empty() ? fs::path(o.scenario) : fs::path(o.resume)};
+  // A resumed run may replace the checkpoint it continues; nothing may replace the scenario.
+  if (o.resume.empty()) refuseWritingOnto(policy.path, inputs, "--checkpoint");
+  if (!o.checkpoint.empty() &&
+      !fs::is_directory(policy.path.parent_path().empty() ? fs::path(".")
+                                                          : policy.path.parent_path())) {
+    throw InputError(fmt::format("--checkpoint {}: its folder does not exist", o.checkpoint));
+  }
+  prepareOutputFolder(out, o.force, inputs);
   return runAndWrite(std::move(plan), out, policy, resumed ? &resumed->state : nullptr,
                      o.progressEvery);
 }
@@ -180,10 +178,12 @@ int reproduceCommand(const fs::path& out, const std::string& scenarioDir) {
     plans.push_back(
         granpile::planRun(granpile::parseScenarioFile(scenarioDir + "/" + name + ".toml")));
   }
-  prepareOutputFolder(out);
+  std::error_code ec;
+  fs::create_directories(out, ec);
   int worst = 0;
   for (std::size_t k = 0; k < plans.size(); ++k) {
     const fs::path dir = out / kPaperRuns[k];
+    granpile::prepareOutputFolder(dir, true);  // the paper's runs are made anew each time
     worst = std::max(worst, runAndWrite(std::move(plans[k]), dir, {dir / "checkpoint.gpck"}));
     if (gSignal.load() != 0) return worst;
   }
@@ -232,6 +232,8 @@ CLI::App* addRunCommand(CLI::App& app, RunOptions& options) {
   run->add_option("--set", options.overrides, "override a scenario key, e.g. --set contact.e=0.5")
       ->allow_extra_args(false);
   run->add_option("--resume", options.resume, "continue the run saved in this checkpoint");
+  run->add_flag("--force", options.force,
+                "replace an earlier run in the output folder (its files are removed first)");
   run->add_option(
          "--threads", options.threads,
          "OpenMP threads (default: OMP_NUM_THREADS or all cores); results do not depend on it")
@@ -335,6 +337,9 @@ int main(int argc, char** argv) {
   } catch (const granpile::SimulationError& e) {
     fmt::print(stderr, "granpile: simulation failed: {}\n", granpile::printable(e.what()));
     return kExitSimulation;
+  } catch (const granpile::OutputError& e) {
+    fmt::print(stderr, "granpile: error: {}\n", granpile::printable(e.what()));
+    return kExitOutput;
   } catch (const std::exception& e) {
     fmt::print(stderr, "granpile: error: {}\n", granpile::printable(e.what()));
     return 1;

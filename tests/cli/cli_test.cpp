@@ -92,7 +92,7 @@ TEST_F(Cli, ProgressLinesComeAtTheGivenIntervalAndNameNewtonsSmallerPile) {
   };
   const std::string quiet = run("");
   EXPECT_EQ(quiet.find("granpile:   "), std::string::npos) << quiet;
-  const std::string every = run(" --progress-every 0");
+  const std::string every = run(" --progress-every 0 --force");
   EXPECT_NE(every.find("granpile:   smaller pile L = 30: Newton iteration    1  residual = "),
             std::string::npos)
       << every;
@@ -193,6 +193,41 @@ TEST_F(Cli, NewtonStopsWhenItStagnatesAndKeepsTheOverlapLimit) {
             4);
   const auto overlap = nlohmann::json::parse(readFile(dir_ / "overlap/summary.json"));
   EXPECT_NE(overlap["aborted"].get<std::string>().find("relax.abort_overlap"), std::string::npos);
+}
+
+// An output folder never mixes two runs and a run never writes onto its inputs: an earlier run
+// is refused without --force and replaced whole with it (no stale polygons.vtu), a folder of
+// other files is refused and left alone, and so is a checkpoint onto the scenario.
+TEST_F(Cli, OutputFoldersHoldOneRunAndInputsAreNeverOverwritten) {
+  const fs::path polygons =
+      write("polygons.toml",
+            "[pile]\nL = 10\nshape = \"polygon\"\npolygon_size = \"inscribed\"\nangle = 15\n"
+            "[contact]\ne = 1\n[relax]\nresidual = 1e-3\n");
+  const fs::path disks = write("disks.toml", kSmallPile);
+  const fs::path out = dir_ / "out";
+  ASSERT_EQ(runGranpile("run " + polygons.string() + " --out " + out.string()), 0);
+  ASSERT_TRUE(fs::exists(out / "polygons.vtu"));
+  const std::string first = readFile(out / "summary.json");
+  EXPECT_EQ(runGranpile("run " + disks.string() + " --out " + out.string()), 2);
+  EXPECT_EQ(readFile(out / "summary.json"), first);
+  ASSERT_EQ(runGranpile("run " + disks.string() + " --force --out " + out.string()), 0);
+  EXPECT_FALSE(fs::exists(out / "polygons.vtu"));  // nothing of the earlier run is left
+  EXPECT_NE(readFile(out / "summary.json"), first);
+
+  const fs::path other = dir_ / "other";
+  fs::create_directories(other);
+  std::ofstream(other / "notes.txt") << "mine";
+  EXPECT_EQ(runGranpile("run " + disks.string() + " --force --out " + other.string()), 2);
+  EXPECT_EQ(readFile(other / "notes.txt"), "mine");
+  EXPECT_EQ(std::distance(fs::directory_iterator(other), fs::directory_iterator{}), 1);
+
+  const std::string scenarioText = readFile(disks);
+  EXPECT_EQ(runGranpile("run " + disks.string() + " --checkpoint " + disks.string() +
+                        " --checkpoint-every 0 --out " + (dir_ / "fresh").string()),
+            2);
+  EXPECT_EQ(readFile(disks), scenarioText);
+  EXPECT_FALSE(fs::exists(dir_ / "fresh"));
+  EXPECT_EQ(runGranpile("run " + disks.string() + " --out /proc/no-such-folder/out"), 2);
 }
 
 TEST_F(Cli, StepLimitWritesOutputsMarkedNotConvergedAndExits3) {

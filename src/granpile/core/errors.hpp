@@ -1,8 +1,9 @@
 #pragma once
-/// The two exception types granpile throws, and its one assertion macro.
+/// The exception types granpile throws, and its one assertion macro.
 ///
 /// InputError: the user's input is wrong (file, key, value); caught by the CLI, exit 2.
 /// SimulationError: the numerics failed during a run; exit 4.
+/// OutputError: a file could not be written (a full disk, a folder gone); exit 5.
 /// GRANPILE_ASSERT: a programmer error; active unless NDEBUG.
 
 #include <cstdio>
@@ -20,6 +21,12 @@ class InputError : public std::runtime_error {
 
 /// Numerical failure during a run (NaN, runaway overlap); names the step and the particle.
 class SimulationError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// A file could not be written; names it and why.
+class OutputError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };

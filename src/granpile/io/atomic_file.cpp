@@ -8,6 +8,8 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "granpile/core/errors.hpp"
+
 namespace granpile {
 
 void writeFileAtomically(const std::filesystem::path& path, std::string_view content) {
@@ -35,14 +37,14 @@ void writeFileAtomically(const std::filesystem::path& path,
       const std::string reason = std::strerror(errno);
       std::error_code ignored;
       std::filesystem::remove(temp, ignored);
-      throw std::runtime_error(fmt::format("{}: cannot write ({})", path.string(), reason));
+      throw OutputError(fmt::format("{}: cannot write ({})", path.string(), reason));
     }
   }
   std::error_code ec;
   std::filesystem::rename(temp, path, ec);
   if (ec) {
     std::filesystem::remove(temp, ec);
-    throw std::runtime_error(
+    throw OutputError(
         fmt::format("{}: cannot rename into place ({})", path.string(), ec.message()));
   }
 }

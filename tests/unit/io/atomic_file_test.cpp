@@ -11,6 +11,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "granpile/core/errors.hpp"
+
 namespace granpile {
 namespace {
 
@@ -53,7 +55,7 @@ TEST(AtomicFile, AFailedWriteLeavesTheEarlierFileAndNoTemporary) {
                std::runtime_error);
   EXPECT_EQ(contentOf(dir / "a.txt"), "kept");
   EXPECT_EQ(filesIn(dir), 1);
-  EXPECT_THROW(writeFileAtomically(dir / "no-such-folder" / "b.txt", "x"), std::runtime_error);
+  EXPECT_THROW(writeFileAtomically(dir / "no-such-folder" / "b.txt", "x"), OutputError);
   EXPECT_EQ(filesIn(dir), 1);
   fs::remove_all(dir);
 }
