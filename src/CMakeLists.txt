@@ -6,6 +6,7 @@ add_library(granpile_core STATIC
   granpile/contact/pair_forces.cpp
   granpile/neighbor/verlet_list.cpp
   granpile/integrate/gear5.cpp
+  granpile/integrate/gear5_stability.cpp
   granpile/relax/pile_system.cpp
   granpile/relax/relaxer.cpp
   granpile/relax/md_relax.cpp

@@ -102,6 +102,8 @@ const std::vector<BadScenario>& badScenarios() {
       {"--set without value", "", "expected key=value", "--set pile.L"},
       {"--set unknown key", "", "unknown key 'pile.LL'", "--set pile.LL=10"},
       {"--set of a table", "", "sets one key, not a table", "--set 'pile={L=10}'"},
+      {"dt unstable for the dashpot", "[contact]\nrestitution = 0.2\n[relax]\ndt = 1.2e-6\n",
+       "relax.dt = 1.2e-06 s is unstable for this stiffness, mass and damping", ""},
       {"huge grains", "", "pile.d0 makes the grain mass inf kg", "--set pile.d0=1e300"},
       {"vanishing grains", "", "pile.d0 makes the grain mass 0 kg", "--set pile.d0=1e-300"},
       {"huge gravity", "", "gravity.g makes the grain weight", "--set gravity.g=1e308"},

@@ -230,6 +230,20 @@ TEST_F(Cli, OutputFoldersHoldOneRunAndInputsAreNeverOverwritten) {
   EXPECT_EQ(runGranpile("run " + disks.string() + " --out /proc/no-such-folder/out"), 2);
 }
 
+// MD that is not getting closer to static (a time step, with the check switched off, at which
+// the dashpots keep the pile ringing) stops with exit 4 and the reason after
+// relax.abort_stagnant_checks checks, not after the step limit.
+TEST_F(Cli, MdThatDoesNotSettleStopsWithTheReason) {
+  const fs::path scenario = write("ringing.toml",
+                                  "[pile]\nL = 40\n[contact]\nrestitution = 0.2\n[relax]\n"
+                                  "dt = 2e-6\ncheck_dt = false\n");
+  ASSERT_EQ(runGranpile("run " + scenario.string() + " --out " + (dir_ / "out").string()), 4);
+  const auto summary = nlohmann::json::parse(readFile(dir_ / "out/summary.json"));
+  EXPECT_NE(summary["aborted"].get<std::string>().find("not getting closer to static"),
+            std::string::npos);
+  EXPECT_LT(summary["steps"].get<long>(), 100000);
+}
+
 TEST_F(Cli, StepLimitWritesOutputsMarkedNotConvergedAndExits3) {
   const fs::path scenario = write("short.toml", "[pile]\nL = 10\n[relax]\nmax_steps = 50\n");
   EXPECT_EQ(runGranpile("run " + scenario.string() + " --out " + (dir_ / "out").string()), 3);

@@ -182,3 +182,29 @@ TEST(DerivedKeRisingWindow, CoversAPeriodOfTheSlowestModeAndAtLeastFiftyChecks) 
 
 }  // namespace
 }  // namespace granpile
+
+namespace granpile {
+namespace {
+
+// Every restitution in (0, 1] and every damping ratio in [0, 1) settles with the derived time
+// step: a strong dashpot makes the Gear step unstable at t_c/50 (gear5_stability.hpp), so the
+// planner shortens dt for it, and leaves the paper's default damping at t_c/50.
+TEST(DerivedTimeStep, EveryRestitutionAndDampingRatioSettles) {
+  long checked = 0;
+  for (const std::string damping :
+       {"contact.restitution=1", "contact.restitution=0.5", "contact.restitution=0.2",
+        "contact.restitution=0.05", "contact.restitution=0.01", "contact.damping_ratio=0",
+        "contact.damping_ratio=0.5", "contact.damping_ratio=0.9", "contact.damping_ratio=0.99"}) {
+    const RunPlan plan = planRun(parseScenarioText("", "x", {"pile.L=40", damping}));
+    const RunOutcome o = runPlan(plan);
+    EXPECT_TRUE(o.relax.converged()) << damping << ": " << o.relax.reason;
+    EXPECT_LE(plan.settings.dt, plan.derived.contactTime / 50.0 * (1.0 + 1e-12)) << damping;
+    ++checked;
+  }
+  EXPECT_EQ(checked, 9);
+  const RunPlan paper = planRun(parseScenarioText("", "x"));
+  EXPECT_EQ(paper.settings.dt, paper.derived.contactTime / 50.0);
+}
+
+}  // namespace
+}  // namespace granpile

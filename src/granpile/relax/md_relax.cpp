@@ -15,7 +15,6 @@ namespace {
 // that falls along a negative curvature gets the lowest).
 constexpr double kDampingPerOmega = 1.75;
 constexpr double kLeastDamping = 0.125;
-constexpr double kMostDamping = 2.0;
 
 template <class T>
 void requireSize(const std::array<std::vector<T>, 6>& derivatives, std::size_t n,
@@ -103,7 +102,25 @@ std::string MdRelaxer::review(StateCheck& c) {
     }
   }
   previousKineticEnergy_ = c.kineticEnergy;
-  return {};
+  return stagnation(c);
+}
+
+// After the ramp, a pile that has not halved its least residual over abortStagnantChecks checks
+// is not getting closer to static (a dashpot that keeps it ringing, say): the run stops with the
+// reason instead of running to the step limit.
+std::string MdRelaxer::stagnation(const StateCheck& c) {
+  if (!c.rampDone) return {};
+  if (progressStep_ == 0 || c.maxResidual < 0.5 * progressResidual_) {
+    progressResidual_ = c.maxResidual;
+    progressStep_ = c.step;
+    return {};
+  }
+  const long checks = (c.step - progressStep_) / settings_.checkEvery;
+  if (checks < settings_.md.abortStagnantChecks) return {};
+  return fmt::format(
+      "step {}: the pile is not getting closer to static: the residual has stayed above {:.3g} "
+      "of a weight for {} checks (relax.abort_stagnant_checks)",
+      c.step, 0.5 * progressResidual_, checks);
 }
 
 bool MdRelaxer::calm(const StateCheck& c) const {
@@ -139,7 +156,7 @@ void MdRelaxer::adaptDamping() {
       const double least = kLeastDamping * start;
       const double target =
           curvature > 0.0 ? kDampingPerOmega * std::sqrt(curvature / inertia) : least;
-      d.gamma = std::sqrt(d.gamma * std::clamp(target, least, kMostDamping * start));
+      d.gamma = std::sqrt(d.gamma * std::clamp(target, least, kMostDampingFactor * start));
     }
   }
   d.measuredAt = step_;
@@ -152,7 +169,13 @@ void MdRelaxer::adaptDamping() {
 }
 
 RelaxState MdRelaxer::state() const {
-  MdState md{gear_.scaledDerivatives(), {}, keRisingChecks_, previousKineticEnergy_, damping_};
+  MdState md{gear_.scaledDerivatives(),
+             {},
+             keRisingChecks_,
+             previousKineticEnergy_,
+             progressResidual_,
+             progressStep_,
+             damping_};
   if (system_.rotates) md.spin = spin_.scaledDerivatives();
   return {step_, system_.neighborState(), std::move(md)};
 }
@@ -176,6 +199,8 @@ void MdRelaxer::restore(const RelaxState& s) {
   system_.restoreNeighbors(s.neighbors);
   keRisingChecks_ = md->keRisingChecks;
   previousKineticEnergy_ = md->previousKineticEnergy;
+  progressResidual_ = md->progressResidual;
+  progressStep_ = md->progressStep;
   damping_ = d;
 }
 

@@ -18,6 +18,9 @@
 
 namespace granpile {
 
+/// The adaptive global damping stays within this multiple of its start.
+inline constexpr double kMostDampingFactor = 2.0;
+
 class MdRelaxer final : public SteppedRelaxer {
  public:
   MdRelaxer(World world, RelaxSettings settings);
@@ -38,10 +41,13 @@ class MdRelaxer final : public SteppedRelaxer {
   // `predicted`: the last step already predicted this one; `predictNext`: predict the next one.
   void gearStep(bool predicted, bool predictNext);
   void adaptDamping();
+  std::string stagnation(const StateCheck& check);
 
   Gear5 gear_;
   AngularGear5 spin_;
   long keRisingChecks_ = 0;
+  double progressResidual_ = 0.0;  // the least residual that halved the one before it
+  long progressStep_ = 0;          // the step it was reached at; 0: none yet
   double previousKineticEnergy_ = 0.0;
   DampingState damping_;
 };

@@ -24,6 +24,8 @@ struct MdSettings {
   double rampTime = 0.0;          ///< s, gravity rises from 0 to g over this time
   double keOverPe = 1e-8;         ///< static only when E_kin/E_pot is below this
   long abortKeRisingChecks = 50;  ///< abort: E_kin rising at this many checks in a row
+  /// abort: this many checks after the ramp without halving the least residual
+  long abortStagnantChecks = 1000000;
 };
 
 /// Newton's factorisation: chosen by the size of the system it solves, or as given.

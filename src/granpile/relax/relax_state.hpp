@@ -35,6 +35,8 @@ struct MdState {
   std::array<std::vector<double>, 6> spin;  ///< the angles' (polygons; empty for disks)
   long keRisingChecks = 0;                  ///< consecutive checks with E_kin rising
   double previousKineticEnergy = 0.0;       ///< E_kin at the previous check
+  double progressResidual = 0.0;            ///< the least residual that halved the one before
+  long progressStep = 0;                    ///< the step it was reached at; 0: none yet
   DampingState damping;                     ///< the global damping and its last measurement
 };
 

@@ -11,6 +11,8 @@
 #include "granpile/contact/contact_law.hpp"
 #include "granpile/core/errors.hpp"
 #include "granpile/integrate/gear5.hpp"
+#include "granpile/integrate/gear5_stability.hpp"
+#include "granpile/relax/md_relax.hpp"
 #include "granpile/scenario/scenario_schema.hpp"
 
 namespace granpile {
@@ -22,7 +24,10 @@ constexpr double kStepsPerContact = 50.0;       // dt = t_c / 50
 constexpr double kGlobalDampingPerOmega = 1.5;  // the best of those tried on the paper piles
 constexpr double kRampPeriods = 0.5;            // ramp over half a period pi/omega_1
 constexpr long kMinKeRisingChecks = 50;         // the KE-rising abort's least window
+constexpr double kStagnantPeriods = 20.0;       // the stagnation abort's window, slowest periods
+constexpr long kMinStagnantChecks = 500;        // and its least length
 constexpr double kLatticeModeFactor = 6.0;      // omega_max^2 <= 6 k_lin/m on the lattice
+constexpr double kStableMargin = 0.8;           // the default dt's distance from instability
 
 class Checker {
  public:
@@ -182,10 +187,23 @@ DerivedParameters deriveParameters(const ScenarioSpec& spec, const Pile30Spec& p
     }
     d.damping = ratio * criticalDashpot / dashpotPerDamping;
   }
+  d.linearDashpot = d.damping * dashpotPerDamping;
   d.slowestFrequency = std::numbers::pi / (2.0 * std::max(1, layers - 1)) *
                        std::sqrt(1.5 * d.linearStiffness / d.mass);
 
   return d;
+}
+
+// MD's damping rate of the stiffest lattice mode: its dashpots, 6 c/m (the lattice's damping
+// matrix has the stiffness matrix's pattern, c/k_lin apart), and the global damping, at the most
+// the adaptive damping takes it to. FIRE and Newton have no dashpot.
+double stiffestDamping(const ScenarioSpec& spec, const DerivedParameters& d) {
+  if (spec.relax.method != RelaxMethod::Md) return 0.0;
+  const double gamma =
+      spec.relax.globalDamping.value_or(kGlobalDampingPerOmega * d.slowestFrequency);
+  const bool adaptive = spec.relax.adaptiveDamping.value_or(!spec.relax.globalDamping);
+  return kLatticeModeFactor * d.linearDashpot / d.mass +
+         (adaptive ? kMostDampingFactor : 1.0) * gamma;
 }
 
 // MD's damping, ramp and kinetic-energy monitor.
@@ -194,11 +212,14 @@ MdSettings mdSettings(const ScenarioSpec& spec, const DerivedParameters& d, cons
   MdSettings md;
   const bool isMd = spec.relax.method == RelaxMethod::Md;
   md.globalDamping = spec.relax.globalDamping.value_or(kGlobalDampingPerOmega * d.slowestFrequency);
-  if (spec.relax.checkDt && md.globalDamping * r.dt > 0.5) {
+  // The time step shortens for a strong damping (relaxSettings), but not without end: gamma
+  // must stay below 0.5 per step of t_c/50.
+  const double contactStep = d.contactTime / kStepsPerContact;
+  if (spec.relax.checkDt && md.globalDamping * std::max(r.dt, contactStep) > 0.5) {
     check.fail("relax.global_damping",
                fmt::format("= {:.4g} 1/s is too strong for dt = {:.4g} s: gamma dt must stay "
                            "below 0.5",
-                           md.globalDamping, r.dt));
+                           md.globalDamping, std::max(r.dt, contactStep)));
   }
   if (!isMd && spec.relax.adaptiveDamping.value_or(false)) {
     check.fail("relax.adaptive_damping",
@@ -224,6 +245,9 @@ MdSettings mdSettings(const ScenarioSpec& spec, const DerivedParameters& d, cons
       2.0 * std::numbers::pi / d.slowestFrequency / (static_cast<double>(r.checkEvery) * r.dt);
   md.abortKeRisingChecks = spec.relax.abortKeRisingChecks.value_or(
       std::max(kMinKeRisingChecks, static_cast<long>(std::ceil(slowestPeriodChecks))));
+  // A pile on its way to static halves its residual within a few periods of its slowest mode.
+  md.abortStagnantChecks = spec.relax.abortStagnantChecks.value_or(std::max(
+      kMinStagnantChecks, static_cast<long>(std::ceil(kStagnantPeriods * slowestPeriodChecks))));
   return md;
 }
 
@@ -233,15 +257,21 @@ RelaxSettings relaxSettings(const ScenarioSpec& spec, const DerivedParameters& d
   const double d0 = spec.pile.diameter;
   RelaxSettings r;
   r.method = spec.relax.method;
-  r.dt = spec.relax.dt.value_or(d.contactTime / kStepsPerContact);
+  // The stiffest lattice mode: omega^2 = 6 k_lin/m, and in MD (FIRE and Newton have no
+  // dashpot) the damping rate of the same mode, 6 c/m, plus the largest global damping.
   const double omegaMax = std::sqrt(kLatticeModeFactor * d.linearStiffness / d.mass);
-  if (spec.relax.checkDt && omegaMax * r.dt > kGearStabilityLimit) {
+  const double damping = stiffestDamping(spec, d);
+  const double largestStable =
+      largestStableGearStep(omegaMax, damping, kGearStabilityLimit / omegaMax);
+  const double byContact = d.contactTime / kStepsPerContact;
+  r.dt = spec.relax.dt.value_or(std::min(byContact, kStableMargin * largestStable));
+  if (spec.relax.checkDt && !gearStepIsStable(omegaMax, damping, r.dt)) {
     check.fail("relax.dt",
-               fmt::format("= {:.4g} s is unstable for this stiffness and mass: the stiffest mode "
-                           "(omega = {:.4g} rad/s) needs dt <= {:.4g} s; the default is t_c/50 = "
-                           "{:.4g} s",
-                           r.dt, omegaMax, kGearStabilityLimit / omegaMax,
-                           d.contactTime / kStepsPerContact));
+               fmt::format("= {:.4g} s is unstable for this stiffness, mass and damping: the "
+                           "stiffest mode (omega = {:.4g} rad/s, damped at {:.4g} 1/s) needs "
+                           "dt <= {:.4g} s; the default is {:.4g} s",
+                           r.dt, omegaMax, damping, largestStable,
+                           std::min(byContact, kStableMargin * largestStable)));
   }
   r.residual = spec.relax.residual;
   r.maxSteps = spec.relax.maxSteps;

@@ -8,7 +8,8 @@
 ///  - the linearised contact stiffness k_lin = (1+e) k_e delta^e at that overlap, and the
 ///    contact duration of two mobile grains t_c = pi sqrt((m/2)/k_lin);
 ///  - mu_e from a restitution or damping ratio: mu_e delta^e = 2 zeta sqrt(k_lin m/2);
-///  - dt = t_c/50, checked against the Gear scheme's stability limit;
+///  - dt = t_c/50, or smaller where the dashpot of the stiffest lattice mode needs it, checked
+///    against the Gear scheme's stability on that damped mode (integrate/gear5_stability.hpp);
 ///  - the global damping and the gravity ramp from the slowest vertical mode of the pile's
 ///    central column, omega_1 = pi/(2(H-1)) sqrt(1.5 k_lin/m).
 /// Any InputError names the key, its origin and what is allowed, before anything is simulated.
@@ -30,6 +31,7 @@ struct DerivedParameters {
   double contactTime = 0.0;       ///< t_c, s
   double slowestFrequency = 0.0;  ///< omega_1, rad/s
   double designOverlap = 0.0;     ///< m, the overlap k_e was chosen for
+  double linearDashpot = 0.0;     ///< c at the design overlap, N s/m: F = -k_lin delta - c delta'
 };
 
 /// Everything needed to run a scenario.

@@ -265,6 +265,11 @@ std::vector<ScenarioKey> relaxKeys() {
        "max(50, checks in 2 pi/omega_1)",
        "abort when E_kin rises at this many consecutive checks after the ramp",
        field<&S::relax, &RelaxSection::abortKeRisingChecks>()},
+      {"relax.abort_stagnant_checks", KeyType::Integer, "-", between(10, 1e12, false),
+       "max(500, checks in 40 pi/omega_1)",
+       "\"md\": abort (exit 4) when the residual has not halved for this many checks after the "
+       "ramp: the pile is not getting closer to static",
+       field<&S::relax, &RelaxSection::abortStagnantChecks>()},
   };
 }
 

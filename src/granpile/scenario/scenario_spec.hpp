@@ -69,6 +69,9 @@ struct RelaxSection {
   /// Abort when E_kin rises this many checks in a row; default: one period of the pile's slowest
   /// mode, and at least 50.
   std::optional<long> abortKeRisingChecks;
+  /// Abort when the residual has not halved for this many checks after the ramp; default: 20
+  /// periods of the pile's slowest mode, and at least 500.
+  std::optional<long> abortStagnantChecks;
 };
 
 /// A whole scenario.

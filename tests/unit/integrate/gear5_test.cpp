@@ -8,6 +8,8 @@
 #include <numbers>
 #include <vector>
 
+#include "granpile/integrate/gear5_stability.hpp"
+
 namespace granpile {
 namespace {
 
@@ -109,6 +111,52 @@ TEST(Gear5, StabilityLimitUsedByThePlannerHolds) {
   // Near the default dt (omega_max dt ~ 0.11) the spurious growth is ~5e-8 per period: over
   // the ~2000 fastest periods of a pile relaxation that is < 1e-4, far below any damping.
   EXPECT_LT(amplitudeGrowthPerPeriod(0.1), 1e-6);
+}
+
+// The spectral radius of one step is what the integrator does: on a dashpot strong enough to be
+// unstable (zeta = 0.79 at omega dt = 0.11, the stiffest lattice mode of a restitution of 0.2 at
+// the old default dt) the amplitude grows by rho per step; within the stable range it decays at
+// least as fast as rho says.
+TEST(Gear5Stability, SpectralRadiusIsTheGrowthPerStep) {
+  long checked = 0;
+  for (const double zeta : {0.3, 0.79}) {
+    const double omegaDt = 0.11;
+    const double rho = gearSpectralRadius(omegaDt, 2.0 * zeta * omegaDt);
+    // Between 40 and 60 periods, once the growing (or slowest decaying) mode dominates.
+    const OscillatorEnd early = integrateOscillator(omegaDt, zeta, 40.0);
+    const OscillatorEnd late = integrateOscillator(omegaDt, zeta, 60.0);
+    const double steps = (late.t - early.t) / omegaDt;
+    const double growth =
+        std::log(std::hypot(late.x, late.v) / std::hypot(early.x, early.v)) / steps;
+    if (rho > 1.0) {
+      EXPECT_NEAR(growth, std::log(rho), 0.05 * std::log(rho)) << zeta;
+    } else {
+      EXPECT_LE(growth, 0.95 * std::log(rho)) << zeta;  // it decays at least as fast
+      EXPECT_LT(std::hypot(late.x, late.v), 1e-6) << zeta;
+    }
+    ++checked;
+  }
+  EXPECT_EQ(checked, 2);
+  EXPECT_GT(gearSpectralRadius(0.11, 2.0 * 0.79 * 0.11), 1.0);
+  EXPECT_LT(gearSpectralRadius(0.11, 2.0 * 0.3 * 0.11), 1.0);
+}
+
+// The largest stable step lies on the boundary: stable there, unstable a little above, and never
+// beyond the undamped limit.
+TEST(Gear5Stability, LargestStableStepIsOnTheBoundary) {
+  const double omega = 2.0e5;
+  long checked = 0;
+  for (const double damping : {0.0, 1e4, 1e5, 4e5, 1e6}) {
+    const double dt = largestStableGearStep(omega, damping, kGearStabilityLimit / omega);
+    EXPECT_TRUE(gearStepIsStable(omega, damping, dt)) << damping;
+    EXPECT_LE(omega * dt, kGearStabilityLimit * (1.0 + 1e-12)) << damping;
+    if (omega * dt < 0.99 * kGearStabilityLimit) {
+      EXPECT_FALSE(gearStepIsStable(omega, damping, 1.01 * dt)) << damping;
+      EXPECT_NEAR(damping * dt, 0.16, 0.06) << damping;  // b dt of about 0.16 at small omega dt
+    }
+    ++checked;
+  }
+  EXPECT_EQ(checked, 5);
 }
 
 }  // namespace
