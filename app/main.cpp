@@ -65,8 +65,10 @@ int runAndWrite(granpile::RunPlan run, const fs::path& out, const CheckpointPoli
                   plan.spec.name, nameOf(plan.world.law), plan.pile.bottomCount,
                   run.world.particles.size(), plan.settings.dt, plan.settings.md.globalDamping,
                   resume ? fmt::format(", resuming at step {}", resume->step) : ""));
+  const std::uint64_t pile = pileFingerprint(run.world.particles);
   const auto checkpoint = [&](const RelaxState& state) {
-    writeCheckpoint(policy.path, {plan.spec.source, plan.spec.text, plan.spec.overrides, state});
+    writeCheckpoint(policy.path,
+                    {plan.spec.source, plan.spec.text, plan.spec.overrides, state, pile});
   };
   auto lastCheckpoint = std::chrono::steady_clock::now();
   const auto hook = [&](const StateCheck& c, const Simulation& sim) {
@@ -155,6 +157,12 @@ int runCommand(const RunOptions& o) {
   RunPlan plan = planRun(resumed ? parseScenarioText(resumed->scenarioText, resumed->scenarioSource,
                                                      resumed->overrides)
                                  : parseScenarioFile(o.scenario, o.overrides));
+  if (resumed && resumed->pile != 0 && resumed->pile != pileFingerprint(plan.world.particles)) {
+    throw InputError(fmt::format(
+        "{}: the checkpoint's state does not belong to the pile its scenario plans (the scenario "
+        "in it was changed after the state was saved)",
+        o.resume));
+  }
   const fs::path out = o.out;
   const CheckpointPolicy policy{
       o.checkpoint.empty() ? out / "checkpoint.gpck" : fs::path(o.checkpoint), o.checkpointEvery};

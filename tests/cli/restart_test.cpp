@@ -160,6 +160,34 @@ TEST_F(Restart, SigintWritesCheckpointAndOutputsAndExits130) {
             summary["steps"].get<long>());
 }
 
+// A checkpoint whose scenario was changed after its state was saved (another L, another d0) is
+// refused as bad input, naming it, instead of running the state on another pile.
+TEST_F(Restart, ACheckpointWhoseScenarioChangedIsRefused) {
+  write("short.toml", "[pile]\nL = 10\n[relax]\nmax_steps = 300\n");
+  ASSERT_EQ(granpile("run " + (dir_ / "short.toml").string() + " --out " + (dir_ / "a").string() +
+                     " --checkpoint-every 0")
+                .status,
+            3);
+  const Checkpoint saved = readCheckpoint(dir_ / "a/checkpoint.gpck");
+  ASSERT_NE(saved.pile, 0u);
+  long checked = 0;
+  for (const std::string& changed :
+       {std::string("[pile]\nL = 11\n[relax]\nmax_steps = 300\n"),
+        std::string("[pile]\nL = 10\nd0 = 2e-3\n[relax]\nmax_steps = 300\n")}) {
+    Checkpoint edited = saved;
+    edited.scenarioText = changed;
+    const fs::path file = dir_ / "edited.gpck";
+    writeCheckpoint(file, edited);
+    const Invocation r =
+        granpile("run --resume " + file.string() + " --out " + (dir_ / "resumed").string());
+    EXPECT_EQ(r.status, 2) << changed << r.stderrText;
+    EXPECT_THAT(r.stderrText, HasSubstr("does not belong to the pile its scenario plans"));
+    EXPECT_FALSE(fs::exists(dir_ / "resumed"));
+    ++checked;
+  }
+  EXPECT_EQ(checked, 2);
+}
+
 TEST_F(Restart, BadCheckpointsAreRefused) {
   write("short.toml", "[pile]\nL = 10\n[relax]\nmax_steps = 300\n");
   ASSERT_EQ(granpile("run " + (dir_ / "short.toml").string() + " --out " + (dir_ / "a").string() +

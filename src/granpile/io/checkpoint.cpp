@@ -182,7 +182,25 @@ RelaxState getState(Reader& r) {
   return s;
 }
 
+template <class T>
+void hashArray(std::uint64_t& h, const std::vector<T>& values) {
+  const std::string_view bytes(reinterpret_cast<const char*>(values.data()),
+                               values.size() * sizeof(T));
+  h ^= fnv1a(bytes);
+  h *= 1099511628211ull;
+}
+
 }  // namespace
+
+std::uint64_t pileFingerprint(const ParticleStore& p) {
+  std::uint64_t h = 14695981039346656037ull ^ p.size();
+  hashArray(h, p.radius);
+  hashArray(h, p.mass);
+  hashArray(h, p.invMass);
+  hashArray(h, p.shapeIndex);
+  hashArray(h, p.layer);
+  return h == 0 ? 1 : h;  // 0 means "not recorded"
+}
 
 void writeCheckpoint(const std::filesystem::path& path, const Checkpoint& c) {
   Writer payload;
@@ -191,6 +209,7 @@ void writeCheckpoint(const std::filesystem::path& path, const Checkpoint& c) {
   payload.put<std::uint64_t>(c.overrides.size());
   for (const auto& o : c.overrides) payload.put(o);
   putState(payload, c.state);
+  payload.put(c.pile);
 
   Writer file;
   file.bytes().append(kMagic, sizeof(kMagic));
@@ -232,6 +251,7 @@ Checkpoint readCheckpoint(const std::filesystem::path& path) {
   for (std::uint64_t k = 0; k < overrides && k < payload.size(); ++k)
     c.overrides.push_back(r.getString());
   c.state = getState(r);
+  c.pile = r.get<std::uint64_t>();
   if (!r.done()) throw InputError(fmt::format("{}: corrupt checkpoint (trailing bytes)", name));
   return c;
 }

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "granpile/particles/particle_store.hpp"
 #include "granpile/relax/relax_state.hpp"
 
 namespace granpile {
@@ -25,7 +26,13 @@ struct Checkpoint {
   std::string scenarioText;            ///< the scenario file's text
   std::vector<std::string> overrides;  ///< --set overrides, in order
   RelaxState state;                    ///< the evolving state
+  /// pileFingerprint of the pile the state belongs to; 0: not recorded.
+  std::uint64_t pile = 0;
 };
+
+/// A digest of a pile's grains (their number, sizes, masses, shapes, layers and which are fixed):
+/// a resumed run checks that its scenario plans the pile its checkpoint's state belongs to.
+std::uint64_t pileFingerprint(const ParticleStore& particles);
 
 /// Writes `checkpoint` to `path` atomically.
 void writeCheckpoint(const std::filesystem::path& path, const Checkpoint& checkpoint);

@@ -131,13 +131,13 @@ RelaxState FireRelaxer::state() const {
 
 void FireRelaxer::restore(const RelaxState& s) {
   const FireState* fire = std::get_if<FireState>(&s.method);
-  if (fire == nullptr) throw SimulationError("the state is not that of a FIRE run");
+  if (fire == nullptr) throw InputError("the state is not that of a FIRE run");
   ParticleStore& p = system_.world.particles;
   const std::size_t angles = system_.rotates ? p.size() : 0;
   if (fire->position.size() != p.size() || fire->velocity.size() != p.size() ||
       fire->angle.size() != angles || fire->angularVelocity.size() != angles) {
-    throw SimulationError(fmt::format("state for {} particles cannot continue a run of {}",
-                                      fire->position.size(), p.size()));
+    throw InputError(fmt::format("state for {} particles cannot continue a run of {}",
+                                 fire->position.size(), p.size()));
   }
   step_ = s.step;
   p.position = fire->position;

@@ -21,7 +21,7 @@ void requireSize(const std::array<std::vector<T>, 6>& derivatives, std::size_t n
                  const char* what) {
   for (const auto& r : derivatives) {
     if (r.size() != n) {
-      throw SimulationError(
+      throw InputError(
           fmt::format("state with {} {} cannot continue a run of {}", r.size(), what, n));
     }
   }
@@ -182,7 +182,7 @@ RelaxState MdRelaxer::state() const {
 
 void MdRelaxer::restore(const RelaxState& s) {
   const MdState* md = std::get_if<MdState>(&s.method);
-  if (md == nullptr) throw SimulationError("the state is not that of an MD run");
+  if (md == nullptr) throw InputError("the state is not that of an MD run");
   ParticleStore& p = system_.world.particles;
   requireSize(md->gear, p.size(), "particles");
   if (system_.rotates) requireSize(md->spin, p.size(), "angles");
@@ -190,8 +190,8 @@ void MdRelaxer::restore(const RelaxState& s) {
   const std::size_t angles = system_.rotates ? p.size() : 0;
   if (d.measuredAt >= 0 && (d.position.size() != p.size() || d.force.size() != p.size() ||
                             d.angle.size() != angles || d.torque.size() != angles)) {
-    throw SimulationError(fmt::format("damping state for {} particles cannot continue a run of {}",
-                                      d.position.size(), p.size()));
+    throw InputError(fmt::format("damping state for {} particles cannot continue a run of {}",
+                                 d.position.size(), p.size()));
   }
   step_ = s.step;
   gear_.restore(md->gear, p.position, p.velocity);

@@ -55,11 +55,11 @@ RelaxState NewtonRelaxer::state() const {
 
 void NewtonRelaxer::restore(const RelaxState& s) {
   const NewtonState* newton = std::get_if<NewtonState>(&s.method);
-  if (newton == nullptr) throw SimulationError("the state is not that of a Newton run");
+  if (newton == nullptr) throw InputError("the state is not that of a Newton run");
   ParticleStore& p = system_.world.particles;
   if (newton->position.size() != p.size()) {
-    throw SimulationError(fmt::format("state for {} particles cannot continue a run of {}",
-                                      newton->position.size(), p.size()));
+    throw InputError(fmt::format("state for {} particles cannot continue a run of {}",
+                                 newton->position.size(), p.size()));
   }
   step_ = s.step;
   p.position = newton->position;

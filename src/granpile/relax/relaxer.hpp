@@ -24,7 +24,7 @@ class Relaxer {
   /// The evolving state, for a checkpoint.
   virtual RelaxState state() const = 0;
   /// Continues from a state taken from a relaxer of the same method, world and settings; throws
-  /// SimulationError when it does not fit.
+  /// InputError when it does not fit (a checkpoint of another run).
   virtual void restore(const RelaxState& state) = 0;
 
   PileSystem& system() { return system_; }                     ///< the world and its list
