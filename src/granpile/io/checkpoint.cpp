@@ -102,8 +102,7 @@ void putMethod(Writer& w, const MdState& md) {
   for (const auto& r : md.spin) w.put(r);
   w.put<std::int64_t>(md.keRisingChecks);
   w.put(md.previousKineticEnergy);
-  w.put(md.progressResidual);
-  w.put<std::int64_t>(md.progressStep);
+  w.put(md.progress);
   const DampingState& d = md.damping;
   w.put(d.gamma);
   w.put<std::int64_t>(d.measuredAt);
@@ -139,8 +138,7 @@ MdState getMd(Reader& r) {
   for (auto& a : md.spin) a = r.getVector<double>();
   md.keRisingChecks = r.get<std::int64_t>();
   md.previousKineticEnergy = r.get<double>();
-  md.progressResidual = r.get<double>();
-  md.progressStep = r.get<std::int64_t>();
+  md.progress = r.get<ResidualProgress>();
   DampingState& d = md.damping;
   d.gamma = r.get<double>();
   d.measuredAt = r.get<std::int64_t>();

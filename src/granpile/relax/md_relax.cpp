@@ -110,17 +110,12 @@ std::string MdRelaxer::review(StateCheck& c) {
 // reason instead of running to the step limit.
 std::string MdRelaxer::stagnation(const StateCheck& c) {
   if (!c.rampDone) return {};
-  if (progressStep_ == 0 || c.maxResidual < 0.5 * progressResidual_) {
-    progressResidual_ = c.maxResidual;
-    progressStep_ = c.step;
-    return {};
-  }
-  const long checks = (c.step - progressStep_) / settings_.checkEvery;
+  const long checks = progress_.since(c.maxResidual, c.step) / settings_.checkEvery;
   if (checks < settings_.md.abortStagnantChecks) return {};
   return fmt::format(
       "step {}: the pile is not getting closer to static: the residual has stayed above {:.3g} "
       "of a weight for {} checks (relax.abort_stagnant_checks)",
-      c.step, 0.5 * progressResidual_, checks);
+      c.step, 0.5 * progress_.least, checks);
 }
 
 bool MdRelaxer::calm(const StateCheck& c) const {
@@ -169,13 +164,8 @@ void MdRelaxer::adaptDamping() {
 }
 
 RelaxState MdRelaxer::state() const {
-  MdState md{gear_.scaledDerivatives(),
-             {},
-             keRisingChecks_,
-             previousKineticEnergy_,
-             progressResidual_,
-             progressStep_,
-             damping_};
+  MdState md{gear_.scaledDerivatives(), {},        keRisingChecks_,
+             previousKineticEnergy_,    progress_, damping_};
   if (system_.rotates) md.spin = spin_.scaledDerivatives();
   return {step_, system_.neighborState(), std::move(md)};
 }
@@ -199,8 +189,7 @@ void MdRelaxer::restore(const RelaxState& s) {
   system_.restoreNeighbors(s.neighbors);
   keRisingChecks_ = md->keRisingChecks;
   previousKineticEnergy_ = md->previousKineticEnergy;
-  progressResidual_ = md->progressResidual;
-  progressStep_ = md->progressStep;
+  progress_ = md->progress;
   damping_ = d;
 }
 

@@ -46,8 +46,7 @@ class MdRelaxer final : public SteppedRelaxer {
   Gear5 gear_;
   AngularGear5 spin_;
   long keRisingChecks_ = 0;
-  double progressResidual_ = 0.0;  // the least residual that halved the one before it
-  long progressStep_ = 0;          // the step it was reached at; 0: none yet
+  ResidualProgress progress_;  // after the ramp, by step
   double previousKineticEnergy_ = 0.0;
   DampingState damping_;
 };

@@ -77,8 +77,7 @@ void NewtonRelaxer::setUp() {
   retiredFactorisations_ = retiredCgIterations_ = 0;
   hPattern_ = patternFactorised_ = -1;
   factorisationsSeen_ = changedForCg_ = 0;
-  progressResidual_ = std::numeric_limits<double>::infinity();
-  progressIteration_ = 0;
+  progress_ = ResidualProgress{};
   // A pile that is its own mirror image is solved in its symmetric displacements while its
   // state stays symmetric: its images are first made exact.
   if (settings_.newton.mirror) {
@@ -221,16 +220,12 @@ RelaxResult NewtonRelaxer::relax(const CheckCallback& onCheck) {
 // without halving the least residual seen, as at the round-off floor of the forces when the
 // target lies below it. Sets the reason.
 bool NewtonRelaxer::stagnated(double residual) {
-  if (residual < 0.5 * progressResidual_) {
-    progressResidual_ = residual;
-    progressIteration_ = static_cast<long>(report_.residuals.size());
-    return false;
-  }
-  if (static_cast<long>(report_.residuals.size()) - progressIteration_ < kStagnation) return false;
+  const auto iteration = static_cast<long>(report_.residuals.size());
+  if (progress_.since(residual, iteration) < kStagnation) return false;
   reason_ = fmt::format(
       "the Newton iteration stopped getting closer to static: {} iterations did not halve the "
       "residual {:.3g} (relax.residual = {:.3g} may lie below the round-off of the forces)",
-      kStagnation, progressResidual_, settings_.residual);
+      kStagnation, progress_.least, settings_.residual);
   return true;
 }
 

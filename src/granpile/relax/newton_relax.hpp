@@ -125,11 +125,10 @@ class NewtonRelaxer final : public Relaxer {
   Eigen::VectorXd xFactorised_;  // where the last factorisation was made, for the pairs of
   long patternFactorised_ = -1;  // this neighbour-list build
   long factorisationsSeen_ = 0;
-  long maxChangedForCg_ = 0;       // lowered below the count of each failed attempt
-  long changedForCg_ = 0;          // the count the last attempt was made after
-  std::vector<char> closedAtX_;    // the pairs closed at x_, once per iteration; empty: not yet
-  double progressResidual_ = 0.0;  // the least residual that halved the one before it
-  long progressIteration_ = 0;     // the iteration it was reached at
+  long maxChangedForCg_ = 0;     // lowered below the count of each failed attempt
+  long changedForCg_ = 0;        // the count the last attempt was made after
+  std::vector<char> closedAtX_;  // the pairs closed at x_, once per iteration; empty: not yet
+  ResidualProgress progress_;    // by iteration
 };
 
 }  // namespace granpile

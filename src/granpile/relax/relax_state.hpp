@@ -3,6 +3,7 @@
 /// part is its own; the neighbour list's is shared.
 
 #include <array>
+#include <limits>
 #include <variant>
 #include <vector>
 
@@ -10,6 +11,21 @@
 #include "granpile/core/vec2.hpp"
 
 namespace granpile {
+
+/// The least residual that halved the one before it, and when (step or iteration) it came: a
+/// relaxation that has not halved it for long is not getting closer to static.
+struct ResidualProgress {
+  double least = std::numeric_limits<double>::infinity();
+  long at = 0;
+  /// Notes `residual` at `now`; returns how long ago the least residual last halved.
+  long since(double residual, long now) {
+    if (residual < 0.5 * least) {
+      least = residual;
+      at = now;
+    }
+    return now - at;
+  }
+};
 
 /// The Verlet list: its pairs, the positions of its last build and its builds so far.
 struct NeighborState {
@@ -35,8 +51,7 @@ struct MdState {
   std::array<std::vector<double>, 6> spin;  ///< the angles' (polygons; empty for disks)
   long keRisingChecks = 0;                  ///< consecutive checks with E_kin rising
   double previousKineticEnergy = 0.0;       ///< E_kin at the previous check
-  double progressResidual = 0.0;            ///< the least residual that halved the one before
-  long progressStep = 0;                    ///< the step it was reached at; 0: none yet
+  ResidualProgress progress;                ///< after the ramp, by step
   DampingState damping;                     ///< the global damping and its last measurement
 };
 

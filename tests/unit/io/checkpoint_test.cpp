@@ -55,8 +55,7 @@ TEST(Checkpoint, EachMethodsStateReadsBackAsWritten) {
   for (int k = 0; k < 6; ++k) md.gear[k] = {{0.1 * k, -0.2 * k}, {1e-300, 3.0}};
   md.keRisingChecks = 3;
   md.previousKineticEnergy = 1.25e-9;
-  md.progressResidual = 0.125;
-  md.progressStep = 4200;
+  md.progress = {0.125, 4200};
   md.damping = {12.5, 400, {{1, 2}, {3, 4}}, {{5, 6}, {7, 8}}, {}, {}};
   FireState fire{{{1, 2}}, {{-3, 4}}, {0.5}, {-0.25}, {1e-6, 0.2, 15, 2}};
   NewtonState newton{{{9, 8}, {7, 6}}};
@@ -79,8 +78,8 @@ TEST(Checkpoint, EachMethodsStateReadsBackAsWritten) {
       EXPECT_EQ(m->gear, md.gear);
       EXPECT_EQ(m->keRisingChecks, 3);
       EXPECT_EQ(m->previousKineticEnergy, 1.25e-9);
-      EXPECT_EQ(m->progressResidual, 0.125);
-      EXPECT_EQ(m->progressStep, 4200);
+      EXPECT_EQ(m->progress.least, 0.125);
+      EXPECT_EQ(m->progress.at, 4200);
       EXPECT_EQ(m->damping.gamma, 12.5);
       EXPECT_EQ(m->damping.force, md.damping.force);
     } else if (const auto* f = std::get_if<FireState>(&back.state.method)) {
