@@ -7,6 +7,10 @@ option(GRANPILE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanit
 option(GRANPILE_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(GRANPILE_FUZZ "Build the libFuzzer target (clang only; implies the sanitizers)" OFF)
 
+if(GRANPILE_FUZZ AND NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  message(FATAL_ERROR "GRANPILE_FUZZ needs clang (libFuzzer); configure with -DCMAKE_CXX_COMPILER=clang++")
+endif()
+
 include(cmake/Warnings.cmake)
 include(cmake/Sanitizers.cmake)
 include(cmake/Dependencies.cmake)

@@ -1,7 +1,7 @@
 // libFuzzer target: any bytes as a scenario file must either be accepted or be refused with an
 // InputError; never a crash, a hang, another exception or undefined behaviour.
-//   cmake --preset fuzz && cmake --build --preset fuzz
-//   build/fuzz/fuzz/granpile_scenario_fuzz fuzz/corpus -max_total_time=600
+//   make fuzz (the dev preset builds it), or by hand:
+//   build/dev/fuzz/granpile_scenario_fuzz fuzz/corpus -max_total_time=600
 
 #include <cstddef>
 #include <cstdint>

@@ -29,6 +29,14 @@ constexpr long kMinStagnantChecks = 500;        // and its least length
 constexpr double kLatticeModeFactor = 6.0;      // omega_max^2 <= 6 k_lin/m on the lattice
 constexpr double kStableMargin = 0.8;           // the default dt's distance from instability
 
+// A count of checks or steps from a ratio of times, at least `least`: a time step refused later
+// (checkSettings) may make the ratio larger than a long holds (or not a number), which is then
+// saturated.
+long countAtLeast(long least, double ratio) {
+  constexpr double kMostCount = 1e18;
+  return std::max(least, static_cast<long>(ratio < kMostCount ? std::ceil(ratio) : kMostCount));
+}
+
 class Checker {
  public:
   explicit Checker(const ScenarioSpec& spec) : spec_(spec) {}
@@ -234,7 +242,7 @@ MdSettings mdSettings(const ScenarioSpec& spec, const DerivedParameters& d, cons
                "relax.global_damping out");
   }
   // The adaptive damping measures every radian of the slowest mode.
-  md.dampingWindow = std::max(1L, std::lround(1.0 / (d.slowestFrequency * r.dt)));
+  md.dampingWindow = countAtLeast(1, std::round(1.0 / (d.slowestFrequency * r.dt)));
   md.rampTime = !isMd ? 0.0  // FIRE and Newton minimise the energy under full gravity
                       : spec.gravity.rampTime.value_or(kRampPeriods * 2.0 * std::numbers::pi /
                                                        d.slowestFrequency);
@@ -244,10 +252,10 @@ MdSettings mdSettings(const ScenarioSpec& spec, const DerivedParameters& d, cons
   const double slowestPeriodChecks =
       2.0 * std::numbers::pi / d.slowestFrequency / (static_cast<double>(r.checkEvery) * r.dt);
   md.abortKeRisingChecks = spec.relax.abortKeRisingChecks.value_or(
-      std::max(kMinKeRisingChecks, static_cast<long>(std::ceil(slowestPeriodChecks))));
+      countAtLeast(kMinKeRisingChecks, slowestPeriodChecks));
   // A pile on its way to static halves its residual within a few periods of its slowest mode.
-  md.abortStagnantChecks = spec.relax.abortStagnantChecks.value_or(std::max(
-      kMinStagnantChecks, static_cast<long>(std::ceil(kStagnantPeriods * slowestPeriodChecks))));
+  md.abortStagnantChecks = spec.relax.abortStagnantChecks.value_or(
+      countAtLeast(kMinStagnantChecks, kStagnantPeriods * slowestPeriodChecks));
   return md;
 }
 
