@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "granpile/core/errors.hpp"
@@ -52,6 +53,24 @@ struct CheckpointPolicy {
   double everySeconds = -1.0;  ///< wall-clock interval; negative: only when a run is cut short
 };
 
+// What the checkpoint of a run that did not end static is good for: an interrupted run continues
+// as it is, one at its step limit with a higher limit; any other (aborted, or Newton no longer
+// getting closer) would end the same way again.
+std::string howToContinue(granpile::RelaxEnding ending, long step, const fs::path& checkpoint,
+                          const granpile::RunPlan& plan) {
+  using granpile::RelaxEnding;
+  if (ending == RelaxEnding::Stopped) {
+    return fmt::format("continue with 'granpile run --resume {} --out DIR'", checkpoint.string());
+  }
+  if (ending == RelaxEnding::StepLimit && step >= plan.settings.maxSteps) {
+    return fmt::format(
+        "continue with 'granpile run --resume {} --set relax.max_steps={} --out DIR'",
+        checkpoint.string(), 2 * plan.settings.maxSteps);
+  }
+  return "the state where the run ended, to inspect; resumed, it would end the same way: change "
+         "the scenario as the reason says and run it anew";
+}
+
 // Relaxes one planned scenario into `out` (continuing from `resume` if given); returns the exit
 // status. A run cut short (aborted, or stopped by a signal) writes a checkpoint and its outputs
 // so far, marked not converged. The plan's particles go to the simulation (run_scenario.hpp).
@@ -59,7 +78,7 @@ int runAndWrite(granpile::RunPlan run, const fs::path& out, const CheckpointPoli
                 const granpile::RelaxState* resume = nullptr, double progressEvery = -1.0) {
   using namespace granpile;
   const RunPlan plan = withoutParticles(run);  // what the hooks and messages read
-  ProgressReporter progress(plan.settings, stderr, progressEvery);
+  ProgressReporter progress(plan.settings, stderr, progressEvery, resume ? resume->step : 0);
   progress.phase(
       fmt::format("{}: {} law, L = {}, {} particles, dt = {:.3g} s, gamma = {:.3g} 1/s{}",
                   plan.spec.name, nameOf(plan.world.law), plan.pile.bottomCount,
@@ -117,13 +136,11 @@ int runAndWrite(granpile::RunPlan run, const fs::path& out, const CheckpointPoli
                                     : "run cut short, NOT static",
       last.step, plan.settings.method == RelaxMethod::Newton ? "Newton iterations" : "steps",
       outcome.wallSeconds, last.keOverPe, last.maxResidual));
-  if (!outcome.relax.reason.empty()) {
-    progress.phase(outcome.relax.reason);
+  if (!outcome.relax.reason.empty()) progress.phase(outcome.relax.reason);
+  if (status != 0) {
     checkpoint(outcome.finalState);
-    progress.phase(
-        fmt::format("wrote the checkpoint {}; continue with 'granpile run --resume {} "
-                    "--out DIR'",
-                    policy.path.string(), policy.path.string()));
+    progress.phase(fmt::format("wrote the checkpoint {}: {}", policy.path.string(),
+                               howToContinue(outcome.relax.ending, last.step, policy.path, plan)));
   }
   writeRunOutputs(out, outcome);
   progress.phase(fmt::format("wrote {}/{{particles,contacts,rows}}.csv, *.vtu and summary.json",
@@ -143,19 +160,42 @@ struct RunOptions {
   bool force = false;           // replace an earlier run in the output folder
 };
 
+// The scenario a resumed run continues: its checkpoint's. `--set` may only raise its step limit,
+// which changes nothing of the run so far.
+granpile::ScenarioSpec resumedScenario(const granpile::Checkpoint& c,
+                                       const std::vector<std::string>& overrides) {
+  using granpile::InputError;
+  constexpr std::string_view kChangeable = "relax.max_steps";
+  for (const std::string& o : overrides) {
+    std::string key = o.substr(0, o.find('='));
+    key.erase(0, key.find_first_not_of(" \t"));
+    key.erase(key.find_last_not_of(" \t") + 1);
+    if (key != kChangeable) {
+      throw InputError(
+          fmt::format("--set {}: a resumed run continues its checkpoint's scenario; "
+                      "only {} may be changed",
+                      o, kChangeable));
+    }
+  }
+  std::vector<std::string> all = c.overrides;
+  all.insert(all.end(), overrides.begin(), overrides.end());
+  granpile::ScenarioSpec spec = granpile::parseScenarioText(c.scenarioText, c.scenarioSource, all);
+  if (!overrides.empty() && spec.relax.maxSteps <= c.state.step) {
+    throw InputError(fmt::format("--set {}={}: the checkpoint is at step {} already", kChangeable,
+                                 spec.relax.maxSteps, c.state.step));
+  }
+  return spec;
+}
+
 int runCommand(const RunOptions& o) {
   using namespace granpile;
   if (o.scenario.empty() == o.resume.empty()) {
     throw InputError("give either a SCENARIO file or --resume CHECKPOINT");
   }
-  if (!o.resume.empty() && !o.overrides.empty()) {
-    throw InputError("--set cannot change a resumed run: it continues the checkpoint's scenario");
-  }
   if (o.threads > 0) omp_set_num_threads(o.threads);
   std::optional<Checkpoint> resumed;
   if (!o.resume.empty()) resumed = readCheckpoint(o.resume);
-  RunPlan plan = planRun(resumed ? parseScenarioText(resumed->scenarioText, resumed->scenarioSource,
-                                                     resumed->overrides)
+  RunPlan plan = planRun(resumed ? resumedScenario(*resumed, o.overrides)
                                  : parseScenarioFile(o.scenario, o.overrides));
   if (resumed && resumed->pile != 0 && resumed->pile != pileFingerprint(plan.world.particles)) {
     throw InputError(fmt::format(

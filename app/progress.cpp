@@ -9,13 +9,15 @@
 namespace granpile {
 
 ProgressReporter::ProgressReporter(const RelaxSettings& settings, std::FILE* out,
-                                   double everySeconds)
+                                   double everySeconds, long firstStep)
     : settings_(settings),
       out_(out),
       terminal_(::isatty(::fileno(out)) != 0),
       every_(everySeconds >= 0.0 ? everySeconds
              : terminal_         ? 0.2
                                  : 30.0),
+      // FIRE and Newton have no ramp; a run resumed after its ramp ended has none to report.
+      rampRising_(static_cast<double>(firstStep) * settings.dt < settings.md.rampTime),
       start_(std::chrono::steady_clock::now()),
       lastPrint_(start_) {}
 
@@ -58,11 +60,9 @@ std::string ProgressReporter::progressText(const StateCheck& c, int smallerPile)
 }
 
 void ProgressReporter::onCheck(const StateCheck& c, int smallerPile) {
-  if (c.rampDone && !rampReported_) {
-    rampReported_ = true;  // FIRE and Newton have no ramp: full gravity from the start
-    if (settings_.md.rampTime > 0.0 && !terminal_) {
-      phase(fmt::format("gravity at full strength after {} steps", c.step));
-    }
+  if (rampRising_ && c.rampDone) {
+    rampRising_ = false;
+    if (!terminal_) phase(fmt::format("gravity at full strength after {} steps", c.step));
   }
   const auto now = std::chrono::steady_clock::now();
   // MD's estimate needs two checks; a Newton iteration is worth a line from the first.

@@ -21,8 +21,10 @@ std::string printable(std::string_view text);
 class ProgressReporter {
  public:
   /// `settings`: the run's thresholds; `out`: where to write (stderr); `everySeconds`: the
-  /// interval of the progress lines (negative: the default above; 0: at every check).
-  ProgressReporter(const RelaxSettings& settings, std::FILE* out, double everySeconds = -1.0);
+  /// interval of the progress lines (negative: the default above; 0: at every check);
+  /// `firstStep`: the step the run starts from (a resumed run's).
+  ProgressReporter(const RelaxSettings& settings, std::FILE* out, double everySeconds = -1.0,
+                   long firstStep = 0);
   /// Called at every check; `smallerPile`: the bottom row of the smaller pile Newton starts
   /// from that the check is of (0: the run's own pile).
   void onCheck(const StateCheck& check, int smallerPile = 0);
@@ -40,7 +42,7 @@ class ProgressReporter {
   bool terminal_;
   std::chrono::duration<double> every_;
   bool liveLine_ = false;
-  bool rampReported_ = false;
+  bool rampRising_;  ///< gravity has not yet been reported at full strength
   std::chrono::steady_clock::time_point start_;
   std::chrono::steady_clock::time_point lastPrint_;
   StateCheck previous_;

@@ -24,6 +24,7 @@ namespace granpile::testing_cli {
 namespace {
 
 using testing::HasSubstr;
+using testing::Not;
 
 // Long enough (a few seconds) to be interrupted; small enough for the test suite.
 constexpr const char* kSlowPile = "[pile]\nL = 150\n[relax]\nresidual = 1e-8\nke_over_pe = 1e-16\n";
@@ -93,6 +94,9 @@ TEST_F(Restart, BlowUpAbortsWithReasonOutputsAndALoadableCheckpoint) {
   EXPECT_THAT(reason, HasSubstr("particle"));
   EXPECT_THAT(reason, HasSubstr("time step is probably too large"));
   EXPECT_THAT(r.stderrText, HasSubstr(reason));
+  // Resuming would blow up again: the checkpoint is offered for inspection, not to continue.
+  EXPECT_THAT(r.stderrText, HasSubstr("resumed, it would end the same way"));
+  EXPECT_THAT(r.stderrText, Not(HasSubstr("continue with")));
   const Checkpoint c = readCheckpoint(dir_ / "out/checkpoint.gpck");
   EXPECT_EQ(c.state.step, summary["steps"].get<long>());
   EXPECT_THAT(c.scenarioText, HasSubstr("dt = 1e-4"));
@@ -158,6 +162,52 @@ TEST_F(Restart, SigintWritesCheckpointAndOutputsAndExits130) {
   const auto summary = interruptedRun(scenario, dir_ / "stopped", SIGINT, "SIGINT");
   EXPECT_EQ(readCheckpoint(dir_ / "stopped/checkpoint.gpck").state.step,
             summary["steps"].get<long>());
+}
+
+// A run at its step limit writes a checkpoint that continues with a higher limit (the one key
+// --set may change on a resumed run) and ends bit for bit where a run with that limit ends; the
+// end of the gravity ramp is reported once, at its step, whether the run resumed before it or
+// after it (L = 10: gravity is at full strength after 200 steps).
+TEST_F(Restart, AStepLimitedRunContinuesWithAHigherLimit) {
+  const fs::path scenario = write("short.toml", "[pile]\nL = 10\n");
+  const Invocation whole =
+      granpile("run " + scenario.string() + " --out " + (dir_ / "whole").string());
+  ASSERT_EQ(whole.status, 0) << whole.stderrText;
+  ASSERT_THAT(whole.stderrText, HasSubstr("gravity at full strength after 200 steps"));
+  for (const long limit : {100L, 300L}) {
+    const fs::path cut = dir_ / fmt::format("cut{}", limit);
+    const Invocation r = granpile(fmt::format("run {} --set relax.max_steps={} --out {}",
+                                              scenario.string(), limit, cut.string()));
+    ASSERT_EQ(r.status, 3) << r.stderrText;
+    EXPECT_THAT(r.stderrText, HasSubstr(fmt::format("--set relax.max_steps={}", 2 * limit)));
+    const fs::path resumedDir = dir_ / fmt::format("resumed{}", limit);
+    const Invocation resumed =
+        granpile(fmt::format("run --resume {} --set relax.max_steps=2000000 --out {}",
+                             (cut / "checkpoint.gpck").string(), resumedDir.string()));
+    ASSERT_EQ(resumed.status, 0) << resumed.stderrText;
+    EXPECT_EQ(resumed.stderrText.find("gravity at full strength") != std::string::npos, limit < 200)
+        << resumed.stderrText;
+    if (limit < 200) {
+      EXPECT_THAT(resumed.stderrText, HasSubstr("gravity at full strength after 200 steps"));
+    }
+    expectSameOutputs(dir_ / "whole", resumedDir);
+  }
+}
+
+TEST_F(Restart, AResumedRunMayOnlyRaiseItsStepLimit) {
+  const fs::path scenario = write("short.toml", "[pile]\nL = 10\n[relax]\nmax_steps = 300\n");
+  ASSERT_EQ(granpile("run " + scenario.string() + " --out " + (dir_ / "a").string()).status, 3);
+  const std::string checkpoint = (dir_ / "a/checkpoint.gpck").string();
+  const Invocation other =
+      granpile("run --resume " + checkpoint + " --set pile.L=5 --out " + (dir_ / "b").string());
+  EXPECT_EQ(other.status, 2);
+  EXPECT_THAT(other.stderrText, HasSubstr("--set pile.L=5: a resumed run continues its "
+                                          "checkpoint's scenario; only relax.max_steps"));
+  const Invocation lower = granpile("run --resume " + checkpoint +
+                                    " --set relax.max_steps=200 --out " + (dir_ / "b").string());
+  EXPECT_EQ(lower.status, 2);
+  EXPECT_THAT(lower.stderrText, HasSubstr("the checkpoint is at step 300 already"));
+  EXPECT_FALSE(fs::exists(dir_ / "b"));
 }
 
 // A checkpoint whose scenario was changed after its state was saved (another L, another d0) is
