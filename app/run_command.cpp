@@ -1,0 +1,208 @@
+#include "run_command.hpp"
+
+#include <fmt/format.h>
+#include <omp.h>
+
+#include <chrono>
+#include <csignal>
+#include <optional>
+#include <string_view>
+
+#include "exit_status.hpp"
+#include "granpile/core/errors.hpp"
+#include "granpile/io/checkpoint.hpp"
+#include "granpile/scenario/run_scenario.hpp"
+#include "granpile/scenario/scenario_parser.hpp"
+#include "output_folder.hpp"
+#include "progress.hpp"
+#include "python_runner.hpp"
+
+namespace granpile {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The paper's piles run by `granpile reproduce`: scenario file stem = run folder name.
+const std::vector<std::string> kPaperRuns = {"linear", "hertz", "polygon"};
+
+// Where and how often a run writes checkpoints.
+struct CheckpointPolicy {
+  fs::path path;               ///< the checkpoint file
+  double everySeconds = -1.0;  ///< wall-clock interval; negative: only when a run is cut short
+};
+
+// What the checkpoint of a run that did not end static is good for: an interrupted run continues
+// as it is, one at its step limit with a higher limit; any other (aborted, or Newton no longer
+// getting closer) would end the same way again.
+std::string howToContinue(RelaxEnding ending, long step, const fs::path& checkpoint,
+                          const RunPlan& plan) {
+  if (ending == RelaxEnding::Stopped) {
+    return fmt::format("continue with 'granpile run --resume {} --out DIR'", checkpoint.string());
+  }
+  if (ending == RelaxEnding::StepLimit && step >= plan.settings.maxSteps) {
+    return fmt::format(
+        "continue with 'granpile run --resume {} --set relax.max_steps={} --out DIR'",
+        checkpoint.string(), 2 * plan.settings.maxSteps);
+  }
+  return "the state where the run ended, to inspect; resumed, it would end the same way: change "
+         "the scenario as the reason says and run it anew";
+}
+
+// Relaxes one planned scenario into `out` (continuing from `resume` if given); returns the exit
+// status. A run cut short (aborted, or stopped by a signal) writes a checkpoint and its outputs
+// so far, marked not converged. The plan's particles go to the simulation (run_scenario.hpp).
+int runAndWrite(RunPlan run, const fs::path& out, const CheckpointPolicy& policy,
+                const RelaxState* resume = nullptr, double progressEvery = -1.0) {
+  const RunPlan plan = withoutParticles(run);  // what the hooks and messages read
+  ProgressReporter progress(plan.settings, stderr, progressEvery, resume ? resume->step : 0);
+  progress.phase(
+      fmt::format("{}: {} law, L = {}, {} particles, dt = {:.3g} s, gamma = {:.3g} 1/s{}",
+                  plan.spec.name, nameOf(plan.world.law), plan.pile.bottomCount,
+                  run.world.particles.size(), plan.settings.dt, plan.settings.md.globalDamping,
+                  resume ? fmt::format(", resuming at step {}", resume->step) : ""));
+  const std::uint64_t pile = pileFingerprint(run.world.particles);
+  const auto checkpoint = [&](const RelaxState& state) {
+    writeCheckpoint(policy.path,
+                    {plan.spec.source, plan.spec.text, plan.spec.overrides, state, pile});
+  };
+  auto lastCheckpoint = std::chrono::steady_clock::now();
+  const auto hook = [&](const StateCheck& c, const Simulation& sim) {
+    progress.onCheck(c);
+    if (stopSignal() != 0) return false;
+    const auto now = std::chrono::steady_clock::now();
+    if (policy.everySeconds >= 0.0 &&
+        std::chrono::duration<double>(now - lastCheckpoint).count() >= policy.everySeconds) {
+      checkpoint(sim.state());
+      lastCheckpoint = now;
+    }
+    return true;
+  };
+  int coarsePile = 0;
+  const auto coarseHook = [&](int bottomCount, const StateCheck& c) {
+    if (bottomCount != coarsePile) {
+      progress.phase(fmt::format("Newton's start: the static pile with L = {}", bottomCount));
+      coarsePile = bottomCount;
+    }
+    progress.onCheck(c, bottomCount);
+    return stopSignal() == 0;
+  };
+  RunOutcome outcome = runPlan(std::move(run), hook, resume, coarseHook);
+  const StateCheck& last = outcome.relax.last;
+  int status = 0;
+  switch (outcome.relax.ending) {
+    case RelaxEnding::Static:
+      break;
+    case RelaxEnding::StepLimit:
+      status = kExitNotConverged;
+      break;
+    case RelaxEnding::Aborted:
+      status = kExitSimulation;
+      break;
+    case RelaxEnding::Stopped:
+      status = kExitSignalBase + stopSignal();
+      outcome.relax.reason = fmt::format("interrupted by {} at step {}",
+                                         stopSignal() == SIGINT ? "SIGINT" : "SIGTERM", last.step);
+      break;
+  }
+  progress.phase(fmt::format(
+      "{} after {} {} ({:.2f} s): KE/PE = {:.2e}, residual = {:.2e}",
+      status == 0                   ? "static"
+      : status == kExitNotConverged ? "step limit reached, NOT static"
+                                    : "run cut short, NOT static",
+      last.step, plan.settings.method == RelaxMethod::Newton ? "Newton iterations" : "steps",
+      outcome.wallSeconds, last.keOverPe, last.maxResidual));
+  if (!outcome.relax.reason.empty()) progress.phase(outcome.relax.reason);
+  if (status != 0) {
+    checkpoint(outcome.finalState);
+    progress.phase(fmt::format("wrote the checkpoint {}: {}", policy.path.string(),
+                               howToContinue(outcome.relax.ending, last.step, policy.path, plan)));
+  }
+  writeRunOutputs(out, outcome);
+  progress.phase(fmt::format("wrote {}/{{particles,contacts,rows}}.csv, *.vtu and summary.json",
+                             out.string()));
+  return status;
+}
+
+// The scenario a resumed run continues: its checkpoint's. `--set` may only raise its step limit,
+// which changes nothing of the run so far.
+ScenarioSpec resumedScenario(const Checkpoint& c, const std::vector<std::string>& overrides) {
+  constexpr std::string_view kChangeable = "relax.max_steps";
+  for (const std::string& o : overrides) {
+    std::string key = o.substr(0, o.find('='));
+    key.erase(0, key.find_first_not_of(" \t"));
+    key.erase(key.find_last_not_of(" \t") + 1);
+    if (key != kChangeable) {
+      throw InputError(
+          fmt::format("--set {}: a resumed run continues its checkpoint's scenario; "
+                      "only {} may be changed",
+                      o, kChangeable));
+    }
+  }
+  std::vector<std::string> all = c.overrides;
+  all.insert(all.end(), overrides.begin(), overrides.end());
+  ScenarioSpec spec = parseScenarioText(c.scenarioText, c.scenarioSource, all);
+  if (!overrides.empty() && spec.relax.maxSteps <= c.state.step) {
+    throw InputError(fmt::format("--set {}={}: the checkpoint is at step {} already", kChangeable,
+                                 spec.relax.maxSteps, c.state.step));
+  }
+  return spec;
+}
+
+}  // namespace
+
+int runCommand(const RunOptions& o) {
+  if (o.scenario.empty() == o.resume.empty()) {
+    throw InputError("give either a SCENARIO file or --resume CHECKPOINT");
+  }
+  if (o.threads > 0) omp_set_num_threads(o.threads);
+  std::optional<Checkpoint> resumed;
+  if (!o.resume.empty()) resumed = readCheckpoint(o.resume);
+  RunPlan plan = planRun(resumed ? resumedScenario(*resumed, o.overrides)
+                                 : parseScenarioFile(o.scenario, o.overrides));
+  if (resumed && resumed->pile != 0 && resumed->pile != pileFingerprint(plan.world.particles)) {
+    throw InputError(fmt::format(
+        "{}: the checkpoint's state does not belong to the pile its scenario plans (the scenario "
+        "in it was changed after the state was saved)",
+        o.resume));
+  }
+  const fs::path out = o.out;
+  const CheckpointPolicy policy{
+      o.checkpoint.empty() ? out / "checkpoint.gpck" : fs::path(o.checkpoint), o.checkpointEvery};
+  std::vector<fs::path> inputs = {o.resume.empty() ? fs::path(o.scenario) : fs::path(o.resume)};
+  // A resumed run may replace the checkpoint it continues; nothing may replace the scenario.
+  if (o.resume.empty()) refuseWritingOnto(policy.path, inputs, "--checkpoint");
+  if (!o.checkpoint.empty() &&
+      !fs::is_directory(policy.path.parent_path().empty() ? fs::path(".")
+                                                          : policy.path.parent_path())) {
+    throw InputError(fmt::format("--checkpoint {}: its folder does not exist", o.checkpoint));
+  }
+  prepareOutputFolder(out, o.force, inputs);
+  return runAndWrite(std::move(plan), out, policy, resumed ? &resumed->state : nullptr,
+                     o.progressEvery);
+}
+
+int reproduceCommand(const fs::path& out, const std::string& scenarioDir) {
+  // Plan every run first: a bad scenario stops before anything is written.
+  std::vector<RunPlan> plans;
+  for (const auto& name : kPaperRuns) {
+    plans.push_back(planRun(parseScenarioFile(scenarioDir + "/" + name + ".toml")));
+  }
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  int worst = 0;
+  for (std::size_t k = 0; k < plans.size(); ++k) {
+    const fs::path dir = out / kPaperRuns[k];
+    prepareOutputFolder(dir, true);  // the paper's runs are made anew each time
+    worst = std::max(worst, runAndWrite(std::move(plans[k]), dir, {dir / "checkpoint.gpck"}));
+    if (stopSignal() != 0) return worst;
+  }
+  fmt::print(stderr, "granpile: drawing the figures and the report\n");
+  std::vector<std::string> args = {out.string(), "--runs"};
+  args.insert(args.end(), kPaperRuns.begin(), kPaperRuns.end());
+  const int plotStatus = runPythonScript("reproduce_report.py", args);
+  if (plotStatus != 0) return plotStatus;
+  fmt::print(stderr, "granpile: report in {}\n", (out / "report.html").string());
+  return worst;
+}
+
+}  // namespace granpile
