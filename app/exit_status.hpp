@@ -4,6 +4,7 @@
 
 namespace granpile {
 
+constexpr int kExitInternal = 1;      ///< out of memory, or a bug
 constexpr int kExitInput = 2;         ///< bad input: nothing written or overwritten
 constexpr int kExitNotConverged = 3;  ///< the step limit came first
 constexpr int kExitSimulation = 4;    ///< the run was aborted

@@ -6,6 +6,8 @@
 
 #include <CLI/CLI.hpp>
 #include <cmath>
+#include <filesystem>
+#include <new>
 #include <string>
 #include <vector>
 
@@ -59,7 +61,7 @@ CLI::App* addRunCommand(CLI::App& app, RunOptions& options) {
       ->allow_extra_args(false);
   run->add_option("--resume", options.resume, "continue the run saved in this checkpoint");
   run->add_flag("--force", options.force,
-                "replace an earlier run in the output folder (its files are removed first)");
+                "replace an earlier run in the output folder (whole, when the new run ends)");
   run->add_option(
          "--threads", options.threads,
          "OpenMP threads (default: OMP_NUM_THREADS or all cores); results do not depend on it")
@@ -159,14 +161,17 @@ int main(int argc, char** argv) {
   } catch (const InputError& e) {
     fmt::print(stderr, "granpile: error: {}\n", printable(e.what()));
     return kExitInput;
-  } catch (const SimulationError& e) {
-    fmt::print(stderr, "granpile: simulation failed: {}\n", printable(e.what()));
-    return kExitSimulation;
   } catch (const OutputError& e) {
     fmt::print(stderr, "granpile: error: {}\n", printable(e.what()));
     return kExitOutput;
-  } catch (const std::exception& e) {
+  } catch (const std::filesystem::filesystem_error& e) {  // a folder that cannot be read or changed
     fmt::print(stderr, "granpile: error: {}\n", printable(e.what()));
-    return 1;
+    return kExitOutput;
+  } catch (const std::bad_alloc&) {
+    fmt::print(stderr, "granpile: error: out of memory\n");
+    return kExitInternal;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "granpile: internal error: {}\n", printable(e.what()));
+    return kExitInternal;
   }
 }

@@ -27,7 +27,7 @@ const std::vector<std::string> kPaperRuns = {"linear", "hertz", "polygon"};
 
 // Where and how often a run writes checkpoints.
 struct CheckpointPolicy {
-  fs::path path;               ///< the checkpoint file
+  fs::path file;               ///< the checkpoint file; empty: checkpoint.gpck in the run folder
   double everySeconds = -1.0;  ///< wall-clock interval; negative: only when a run is cut short
 };
 
@@ -48,10 +48,10 @@ std::string howToContinue(RelaxEnding ending, long step, const fs::path& checkpo
          "the scenario as the reason says and run it anew";
 }
 
-// Relaxes one planned scenario into `out` (continuing from `resume` if given); returns the exit
-// status. A run cut short (aborted, or stopped by a signal) writes a checkpoint and its outputs
-// so far, marked not converged. The plan's particles go to the simulation (run_scenario.hpp).
-int runAndWrite(RunPlan run, const fs::path& out, const CheckpointPolicy& policy,
+// Relaxes one planned scenario into `folder` (continuing from `resume` if given) and commits it;
+// returns the exit status. A run that does not end static writes a checkpoint and its outputs so
+// far, marked not converged. The plan's particles go to the simulation (run_scenario.hpp).
+int runAndWrite(RunPlan run, OutputFolder& folder, const CheckpointPolicy& policy,
                 const RelaxState* resume = nullptr, double progressEvery = -1.0) {
   const RunPlan plan = withoutParticles(run);  // what the hooks and messages read
   ProgressReporter progress(plan.settings, stderr, progressEvery, resume ? resume->step : 0);
@@ -60,9 +60,13 @@ int runAndWrite(RunPlan run, const fs::path& out, const CheckpointPolicy& policy
                   plan.spec.name, nameOf(plan.world.law), plan.pile.bottomCount,
                   run.world.particles.size(), plan.settings.dt, plan.settings.md.globalDamping,
                   resume ? fmt::format(", resuming at step {}", resume->step) : ""));
+  progress.phase(fmt::format("writing into {}, moved to {} when the run ends",
+                             folder.staging().string(), folder.path().string()));
   const std::uint64_t pile = pileFingerprint(run.world.particles);
+  const fs::path checkpointFile =
+      policy.file.empty() ? folder.staging() / "checkpoint.gpck" : policy.file;
   const auto checkpoint = [&](const RelaxState& state) {
-    writeCheckpoint(policy.path,
+    writeCheckpoint(checkpointFile,
                     {plan.spec.source, plan.spec.text, plan.spec.overrides, state, pile});
   };
   auto lastCheckpoint = std::chrono::steady_clock::now();
@@ -114,13 +118,34 @@ int runAndWrite(RunPlan run, const fs::path& out, const CheckpointPolicy& policy
   if (!outcome.relax.reason.empty()) progress.phase(outcome.relax.reason);
   if (status != 0) {
     checkpoint(outcome.finalState);
-    progress.phase(fmt::format("wrote the checkpoint {}: {}", policy.path.string(),
-                               howToContinue(outcome.relax.ending, last.step, policy.path, plan)));
+    const fs::path shown =
+        policy.file.empty() ? folder.path() / "checkpoint.gpck" : policy.file;  // once committed
+    progress.phase(fmt::format("wrote the checkpoint {}: {}", shown.string(),
+                               howToContinue(outcome.relax.ending, last.step, shown, plan)));
   }
-  writeRunOutputs(out, outcome);
+  writeRunOutputs(folder.staging(), outcome);
+  folder.commit();
   progress.phase(fmt::format("wrote {}/{{particles,contacts,rows}}.csv, *.vtu and summary.json",
-                             out.string()));
+                             folder.path().string()));
   return status;
+}
+
+// An explicit --checkpoint FILE: in a folder that exists, outside the run folder (which is
+// replaced whole), and never the scenario; a resumed run may replace the checkpoint it continues.
+void checkCheckpointFile(const fs::path& file, const fs::path& out,
+                         const std::vector<fs::path>& inputs, bool fresh) {
+  if (fresh) refuseWritingOnto(file, inputs, "--checkpoint");
+  const fs::path folder = file.parent_path().empty() ? fs::path(".") : file.parent_path();
+  std::error_code ec;
+  if (!fs::is_directory(folder, ec)) {
+    throw InputError(fmt::format("--checkpoint {}: its folder does not exist", file.string()));
+  }
+  if (fs::equivalent(folder, out, ec)) {
+    throw InputError(fmt::format(
+        "--checkpoint {}: is in the output folder, which a run replaces whole: leave "
+        "--checkpoint out to keep it there as checkpoint.gpck, or give a file elsewhere",
+        file.string()));
+  }
 }
 
 // The scenario a resumed run continues: its checkpoint's. `--set` may only raise its step limit,
@@ -165,19 +190,11 @@ int runCommand(const RunOptions& o) {
         "in it was changed after the state was saved)",
         o.resume));
   }
-  const fs::path out = o.out;
-  const CheckpointPolicy policy{
-      o.checkpoint.empty() ? out / "checkpoint.gpck" : fs::path(o.checkpoint), o.checkpointEvery};
+  const CheckpointPolicy policy{o.checkpoint, o.checkpointEvery};
   std::vector<fs::path> inputs = {o.resume.empty() ? fs::path(o.scenario) : fs::path(o.resume)};
-  // A resumed run may replace the checkpoint it continues; nothing may replace the scenario.
-  if (o.resume.empty()) refuseWritingOnto(policy.path, inputs, "--checkpoint");
-  if (!o.checkpoint.empty() &&
-      !fs::is_directory(policy.path.parent_path().empty() ? fs::path(".")
-                                                          : policy.path.parent_path())) {
-    throw InputError(fmt::format("--checkpoint {}: its folder does not exist", o.checkpoint));
-  }
-  prepareOutputFolder(out, o.force, inputs);
-  return runAndWrite(std::move(plan), out, policy, resumed ? &resumed->state : nullptr,
+  if (!o.checkpoint.empty()) checkCheckpointFile(policy.file, o.out, inputs, o.resume.empty());
+  OutputFolder folder(o.out, o.force, inputs);
+  return runAndWrite(std::move(plan), folder, policy, resumed ? &resumed->state : nullptr,
                      o.progressEvery);
 }
 
@@ -191,9 +208,8 @@ int reproduceCommand(const fs::path& out, const std::string& scenarioDir) {
   fs::create_directories(out, ec);
   int worst = 0;
   for (std::size_t k = 0; k < plans.size(); ++k) {
-    const fs::path dir = out / kPaperRuns[k];
-    prepareOutputFolder(dir, true);  // the paper's runs are made anew each time
-    worst = std::max(worst, runAndWrite(std::move(plans[k]), dir, {dir / "checkpoint.gpck"}));
+    OutputFolder folder(out / kPaperRuns[k], true);  // the paper's runs are made anew each time
+    worst = std::max(worst, runAndWrite(std::move(plans[k]), folder, {}));
     if (stopSignal() != 0) return worst;
   }
   fmt::print(stderr, "granpile: drawing the figures and the report\n");

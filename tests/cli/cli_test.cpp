@@ -228,6 +228,11 @@ TEST_F(Cli, OutputFoldersHoldOneRunAndInputsAreNeverOverwritten) {
   EXPECT_EQ(readFile(disks), scenarioText);
   EXPECT_FALSE(fs::exists(dir_ / "fresh"));
   EXPECT_EQ(runGranpile("run " + disks.string() + " --out /proc/no-such-folder/out"), 2);
+  // A checkpoint inside the run folder would go with the earlier run when it is replaced.
+  EXPECT_EQ(runGranpile("run " + disks.string() + " --force --checkpoint " +
+                        (out / "mine.gpck").string() + " --out " + out.string()),
+            2);
+  EXPECT_FALSE(fs::exists(out.string() + ".running"));
 }
 
 // MD that is not getting closer to static (a time step, with the check switched off, at which

@@ -113,28 +113,39 @@ TEST_F(Restart, KilledAndResumedRunEndsBitForBitLikeTheUninterruptedOne) {
   const int delay = delayMs(seed);
   const pid_t pid = spawnGranpile({"run", scenario.string(), "--out", (dir_ / "killed").string(),
                                    "--checkpoint-every", "0.05"});
-  ASSERT_TRUE(waitFor(dir_ / "killed/checkpoint.gpck")) << "no checkpoint after a minute";
+  ASSERT_TRUE(waitFor(dir_ / "killed.running/checkpoint.gpck")) << "no checkpoint after a minute";
   std::this_thread::sleep_for(std::chrono::milliseconds(delay));
   ASSERT_EQ(kill(pid, SIGKILL), 0);
   const int status = waitStatus(pid);
   ASSERT_TRUE(WIFSIGNALED(status))
       << "the run finished before it was killed, " << delay << " ms after its first checkpoint";
-  EXPECT_FALSE(fs::exists(dir_ / "killed/summary.json"));
+  // The killed run never reached its folder; its staging folder holds its last checkpoint.
+  EXPECT_FALSE(fs::exists(dir_ / "killed"));
+  EXPECT_FALSE(fs::exists(dir_ / "killed.running/summary.json"));
 
-  const Invocation resumed = granpile("run --resume " + (dir_ / "killed/checkpoint.gpck").string() +
-                                      " --out " + (dir_ / "resumed").string());
+  // A new run into that folder is refused (the killed run's checkpoint is not thrown away)...
+  const Invocation again =
+      granpile("run " + scenario.string() + " --out " + (dir_ / "killed").string());
+  EXPECT_EQ(again.status, 2);
+  EXPECT_THAT(again.stderrText, HasSubstr("holds a run that was killed"));
+  // ... and resuming the checkpoint continues the run there, leaving one complete run.
+  const Invocation resumed =
+      granpile("run --resume " + (dir_ / "killed.running/checkpoint.gpck").string() + " --out " +
+               (dir_ / "killed").string());
   ASSERT_EQ(resumed.status, 0) << resumed.stderrText;
   EXPECT_THAT(resumed.stderrText, HasSubstr("resuming at step"));
-  expectSameOutputs(dir_ / "whole", dir_ / "resumed");
+  expectSameOutputs(dir_ / "whole", dir_ / "killed");
+  EXPECT_FALSE(fs::exists(dir_ / "killed.running"));
+  EXPECT_FALSE(fs::exists(dir_ / "killed/checkpoint.gpck"));  // superseded by the static state
 }
 
-// Starts a slow run into `out`, sends `signal` 300 ms after it created its output folder (its
+// Starts a slow run into `out`, sends `signal` 300 ms after it created its staging folder (its
 // handlers are installed by then), and checks that it stops with 128 + signal and outputs
 // marked as interrupted; returns their summary.
 nlohmann::json interruptedRun(const fs::path& scenario, const fs::path& out, int signal,
                               const std::string& name) {
   const pid_t pid = spawnGranpile({"run", scenario.string(), "--out", out.string()});
-  EXPECT_TRUE(waitFor(out)) << "the run never created its output folder";
+  EXPECT_TRUE(waitFor(out.string() + ".running")) << "the run never created its staging folder";
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   EXPECT_EQ(kill(pid, signal), 0);
   const int status = waitStatus(pid);
@@ -155,6 +166,30 @@ TEST_F(Restart, SigtermWritesCheckpointAndOutputsThenResumes) {
                 .status,
             0);
   expectSameOutputs(dir_ / "whole", dir_ / "resumed");
+}
+
+// A run whose files cannot be written (here its staging folder is removed while it runs) ends
+// with exit 5 and leaves the earlier run in its folder as it was, and no half-written one.
+TEST_F(Restart, AFailedWriteLeavesTheEarlierRunAsItWas) {
+  const fs::path out = dir_ / "out";
+  ASSERT_EQ(
+      granpile("run " + write("small.toml", "[pile]\nL = 10\n").string() + " --out " + out.string())
+          .status,
+      0);
+  const std::string earlier = readFile(out / "summary.json");
+  const fs::path staging = out.string() + ".running";
+  const pid_t pid = spawnGranpile(
+      {"run", write("slow.toml", kSlowPile).string(), "--out", out.string(), "--force"});
+  ASSERT_TRUE(waitFor(staging)) << "the run never created its staging folder";
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  fs::remove_all(staging);
+  const int status = waitStatus(pid);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 5);
+  EXPECT_EQ(readFile(out / "summary.json"), earlier);
+  EXPECT_EQ(std::distance(fs::directory_iterator(out), fs::directory_iterator{}),
+            std::ssize(kOutputs) + 1);  // the earlier run's files, and nothing else
+  EXPECT_FALSE(fs::exists(staging));
 }
 
 TEST_F(Restart, SigintWritesCheckpointAndOutputsAndExits130) {

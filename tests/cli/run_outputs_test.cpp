@@ -32,6 +32,7 @@ std::map<std::string, std::string> filesIn(const fs::path& dir) {
 void writeOn(int threads, const fs::path& dir, const RunOutcome& outcome) {
   const int before = omp_get_max_threads();
   omp_set_num_threads(threads);
+  fs::create_directories(dir);
   try {
     writeRunOutputs(dir, outcome);
   } catch (...) {

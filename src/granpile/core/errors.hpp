@@ -2,8 +2,8 @@
 /// The exception types granpile throws, and its one assertion macro.
 ///
 /// InputError: the user's input is wrong (file, key, value); caught by the CLI, exit 2.
-/// SimulationError: the numerics failed during a run; exit 4.
 /// OutputError: a file could not be written (a full disk, a folder gone); exit 5.
+/// A run whose numerics fail is not an exception: it ends RelaxEnding::Aborted with a reason.
 /// GRANPILE_ASSERT: a programmer error; active unless NDEBUG.
 
 #include <cstdio>
@@ -15,12 +15,6 @@ namespace granpile {
 
 /// Bad user input: the message names the file, line where known, the key and what is allowed.
 class InputError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
-/// Numerical failure during a run (NaN, runaway overlap); names the step and the particle.
-class SimulationError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };

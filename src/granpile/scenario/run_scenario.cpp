@@ -153,7 +153,6 @@ nlohmann::json summaryJson(const RunOutcome& o) {
 }
 
 void writeRunOutputs(const std::filesystem::path& dir, const RunOutcome& o) {
-  std::filesystem::create_directories(dir);
   using Text = std::function<void(TextStream&)>;
   std::vector<std::pair<const char*, Text>> files = {
       {"particles.csv", [&](TextStream& out) { writeParticlesCsv(out, o.particles, o.analysis); }},

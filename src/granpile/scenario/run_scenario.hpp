@@ -42,7 +42,7 @@ RunOutcome runPlan(RunPlan plan, const RunHook& hook = {}, const RelaxState* res
 nlohmann::json summaryJson(const RunOutcome& outcome);
 
 /// Writes particles.csv, contacts.csv, rows.csv, particles.vtu, contacts.vtu and summary.json
-/// into `dir` (created if needed), each atomically, summary.json last.
+/// into the folder `dir`, each atomically, summary.json last (OutputError if one cannot be).
 void writeRunOutputs(const std::filesystem::path& dir, const RunOutcome& outcome);
 
 }  // namespace granpile
