@@ -109,6 +109,8 @@ const std::vector<BadScenario>& badScenarios() {
       {"huge gravity", "", "gravity.g makes the grain weight", "--set gravity.g=1e308"},
       {"huge thickness", "", "pile.thickness makes the grain mass", "--set pile.thickness=1e300"},
       {"vanishing time step", "", "relax.dt makes the time step 1e-200 s", "--set relax.dt=1e-200"},
+      {"checks too rare to act on", "", "relax.check_every = 1000000000 steps checks less often",
+       "--set relax.check_every=1000000000"},
   };
   return cases;
 }

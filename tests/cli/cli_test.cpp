@@ -182,7 +182,7 @@ TEST_F(Cli, NewtonStopsWhenItStagnatesAndKeepsTheOverlapLimit) {
   const fs::path scenario = write("newton.toml", "[pile]\nL = 30\n[relax]\nmethod = \"newton\"\n");
   ASSERT_EQ(runGranpile("run " + scenario.string() + " --set relax.residual=1e-16 --out " +
                         (dir_ / "floor").string()),
-            3);
+            4);
   const auto floor = nlohmann::json::parse(readFile(dir_ / "floor/summary.json"));
   EXPECT_FALSE(floor["converged"].get<bool>());
   EXPECT_NE(floor["aborted"].get<std::string>().find("stopped getting closer to static"),
@@ -247,6 +247,17 @@ TEST_F(Cli, MdThatDoesNotSettleStopsWithTheReason) {
   EXPECT_NE(summary["aborted"].get<std::string>().find("not getting closer to static"),
             std::string::npos);
   EXPECT_LT(summary["steps"].get<long>(), 100000);
+}
+
+// FIRE asked for a residual below its round-off stops the same way, long before the step limit.
+TEST_F(Cli, FireBelowItsRoundOffStopsWithTheReason) {
+  const fs::path scenario =
+      write("floor.toml", "[pile]\nL = 20\n[relax]\nmethod = \"fire\"\nresidual = 1e-300\n");
+  ASSERT_EQ(runGranpile("run " + scenario.string() + " --out " + (dir_ / "out").string()), 4);
+  const auto summary = nlohmann::json::parse(readFile(dir_ / "out/summary.json"));
+  EXPECT_NE(summary["aborted"].get<std::string>().find("not getting closer to static"),
+            std::string::npos);
+  EXPECT_LT(summary["steps"].get<long>(), 200000);
 }
 
 TEST_F(Cli, StepLimitWritesOutputsMarkedNotConvergedAndExits3) {

@@ -118,6 +118,7 @@ void putMethod(Writer& w, const FireState& fire) {
   w.put(fire.angle);
   w.put(fire.angularVelocity);
   w.put(fire.parameters);
+  w.put(fire.progress);
 }
 void putMethod(Writer& w, const NewtonState& newton) {
   w.put(MethodTag::Newton);
@@ -155,6 +156,7 @@ FireState getFire(Reader& r) {
   fire.angle = r.getVector<double>();
   fire.angularVelocity = r.getVector<double>();
   fire.parameters = r.get<FireParameters>();
+  fire.progress = r.get<ResidualProgress>();
   return fire;
 }
 

@@ -18,7 +18,7 @@
 namespace granpile {
 
 /// The checkpoint format this granpile reads and writes.
-inline constexpr std::uint32_t kCheckpointVersion = 5;  // 5: each method's own state
+inline constexpr std::uint32_t kCheckpointVersion = 6;  // 6: FIRE's residual progress
 
 /// What a checkpoint holds.
 struct Checkpoint {

@@ -116,12 +116,13 @@ StateCheck FireRelaxer::check() {
 }
 
 std::string FireRelaxer::review(StateCheck& c) {
-  return system_.abortReason(c, settings_.abortOverlap);
+  const std::string reason = system_.abortReason(c, settings_.abortOverlap);
+  return reason.empty() ? stagnation(c) : reason;
 }
 
 RelaxState FireRelaxer::state() const {
   const ParticleStore& p = system_.world.particles;
-  FireState fire{p.position, p.velocity, {}, {}, fire_};
+  FireState fire{p.position, p.velocity, {}, {}, fire_, progress_};
   if (system_.rotates) {
     fire.angle = p.angle;
     fire.angularVelocity = p.angularVelocity;
@@ -148,6 +149,7 @@ void FireRelaxer::restore(const RelaxState& s) {
   }
   system_.restoreNeighbors(s.neighbors);
   fire_ = fire->parameters;
+  progress_ = fire->progress;
 }
 
 }  // namespace granpile

@@ -105,19 +105,6 @@ std::string MdRelaxer::review(StateCheck& c) {
   return stagnation(c);
 }
 
-// After the ramp, a pile that has not halved its least residual over abortStagnantChecks checks
-// is not getting closer to static (a dashpot that keeps it ringing, say): the run stops with the
-// reason instead of running to the step limit.
-std::string MdRelaxer::stagnation(const StateCheck& c) {
-  if (!c.rampDone) return {};
-  const long checks = progress_.since(c.maxResidual, c.step) / settings_.checkEvery;
-  if (checks < settings_.md.abortStagnantChecks) return {};
-  return fmt::format(
-      "step {}: the pile is not getting closer to static: the residual has stayed above {:.3g} "
-      "of a weight for {} checks (relax.abort_stagnant_checks)",
-      c.step, 0.5 * progress_.least, checks);
-}
-
 bool MdRelaxer::calm(const StateCheck& c) const {
   return c.keOverPe < settings_.md.keOverPe;
 }

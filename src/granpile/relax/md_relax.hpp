@@ -41,12 +41,10 @@ class MdRelaxer final : public SteppedRelaxer {
   // `predicted`: the last step already predicted this one; `predictNext`: predict the next one.
   void gearStep(bool predicted, bool predictNext);
   void adaptDamping();
-  std::string stagnation(const StateCheck& check);
 
   Gear5 gear_;
   AngularGear5 spin_;
   long keRisingChecks_ = 0;
-  ResidualProgress progress_;  // after the ramp, by step
   double previousKineticEnergy_ = 0.0;
   DampingState damping_;
 };

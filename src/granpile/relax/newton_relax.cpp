@@ -175,7 +175,7 @@ RelaxResult NewtonRelaxer::relax(const CheckCallback& onCheck) {
     const Eigen::VectorXd g = energy_->gradient(x_, system_.neighbors.pairs());
     const double residual = residualOf(g);
     report_.residuals.push_back(residual);
-    if (stagnated(residual)) return finish(RelaxEnding::StepLimit);
+    if (stagnated(residual)) return finish(RelaxEnding::Aborted);
     if (energy_ != &*exact_ && residual < kWarmStartResidual) {
       energy_ = &*exact_;
       pi_ = energy_->energy(x_, system_.neighbors.pairs());

@@ -24,8 +24,6 @@ struct MdSettings {
   double rampTime = 0.0;          ///< s, gravity rises from 0 to g over this time
   double keOverPe = 1e-8;         ///< static only when E_kin/E_pot is below this
   long abortKeRisingChecks = 50;  ///< abort: E_kin rising at this many checks in a row
-  /// abort: this many checks after the ramp without halving the least residual
-  long abortStagnantChecks = 1000000;
 };
 
 /// Newton's factorisation: chosen by the size of the system it solves, or as given.
@@ -59,8 +57,10 @@ struct RelaxSettings {
   long checkEvery = 100;      ///< steps between two checks of the stop criterion
   double skin = 0.0;          ///< m, Verlet-list skin (and Newton's trust region)
   double abortOverlap = 0.1;  ///< abort: an overlap above this fraction of the diameter
-  MdSettings md;              ///< read by MD alone
-  NewtonSettings newton;      ///< read by Newton alone
+  /// MD and FIRE abort: this many checks under full gravity without halving the least residual
+  long abortStagnantChecks = 1000000;
+  MdSettings md;          ///< read by MD alone
+  NewtonSettings newton;  ///< read by Newton alone
 };
 
 }  // namespace granpile

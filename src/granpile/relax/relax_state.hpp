@@ -68,6 +68,7 @@ struct FireState {
   std::vector<Vec2> position, velocity;
   std::vector<double> angle, angularVelocity;  ///< polygons; empty for disks
   FireParameters parameters;
+  ResidualProgress progress;  ///< by step
 };
 
 /// Newton: the iterate, at rest.

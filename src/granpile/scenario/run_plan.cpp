@@ -26,6 +26,7 @@ constexpr double kRampPeriods = 0.5;            // ramp over half a period pi/om
 constexpr long kMinKeRisingChecks = 50;         // the KE-rising abort's least window
 constexpr double kStagnantPeriods = 20.0;       // the stagnation abort's window, slowest periods
 constexpr long kMinStagnantChecks = 500;        // and its least length
+constexpr double kDefaultCheckEvery = 100.0;    // relax.check_every's default
 constexpr double kLatticeModeFactor = 6.0;      // omega_max^2 <= 6 k_lin/m on the lattice
 constexpr double kStableMargin = 0.8;           // the default dt's distance from instability
 
@@ -214,6 +215,23 @@ double stiffestDamping(const ScenarioSpec& spec, const DerivedParameters& d) {
          (adaptive ? kMostDampingFactor : 1.0) * gamma;
 }
 
+// The period of the pile's slowest mode, in steps.
+double slowestPeriodSteps(const DerivedParameters& d, const RelaxSettings& r) {
+  return 2.0 * std::numbers::pi / (d.slowestFrequency * r.dt);
+}
+
+// MD and FIRE act on a check (the ramp's end, the monitors, a stop request, a checkpoint) only
+// there: at least once a period of the slowest mode, or every kDefaultCheckEvery steps.
+void checkCheckInterval(const DerivedParameters& d, const RelaxSettings& r, const Checker& check) {
+  const double most = std::max(kDefaultCheckEvery, std::floor(slowestPeriodSteps(d, r)));
+  if (r.method == RelaxMethod::Newton || static_cast<double>(r.checkEvery) <= most) return;
+  check.fail("relax.check_every",
+             fmt::format("= {} steps checks less often than once a period of the pile's slowest "
+                         "mode ({:.0f} steps): the gravity ramp, the abort monitors, checkpoints "
+                         "and Ctrl-C act only at checks; give at most {:.0f}",
+                         r.checkEvery, slowestPeriodSteps(d, r), most));
+}
+
 // MD's damping, ramp and kinetic-energy monitor.
 MdSettings mdSettings(const ScenarioSpec& spec, const DerivedParameters& d, const RelaxSettings& r,
                       const Checker& check) {
@@ -249,13 +267,8 @@ MdSettings mdSettings(const ScenarioSpec& spec, const DerivedParameters& d, cons
   md.keOverPe = spec.relax.keOverPe;
   // A damped pile's kinetic energy may rise for up to a period of its slowest mode without
   // anything going wrong: only a longer rise means trouble.
-  const double slowestPeriodChecks =
-      2.0 * std::numbers::pi / d.slowestFrequency / (static_cast<double>(r.checkEvery) * r.dt);
-  md.abortKeRisingChecks = spec.relax.abortKeRisingChecks.value_or(
-      countAtLeast(kMinKeRisingChecks, slowestPeriodChecks));
-  // A pile on its way to static halves its residual within a few periods of its slowest mode.
-  md.abortStagnantChecks = spec.relax.abortStagnantChecks.value_or(
-      countAtLeast(kMinStagnantChecks, kStagnantPeriods * slowestPeriodChecks));
+  md.abortKeRisingChecks = spec.relax.abortKeRisingChecks.value_or(countAtLeast(
+      kMinKeRisingChecks, slowestPeriodSteps(d, r) / static_cast<double>(r.checkEvery)));
   return md;
 }
 
@@ -286,6 +299,11 @@ RelaxSettings relaxSettings(const ScenarioSpec& spec, const DerivedParameters& d
   r.checkEvery = spec.relax.checkEvery;
   r.skin = spec.relax.skin * d0;
   r.abortOverlap = spec.relax.abortOverlap;
+  checkCheckInterval(d, r, check);
+  // A pile on its way to static halves its residual within a few periods of its slowest mode.
+  r.abortStagnantChecks = spec.relax.abortStagnantChecks.value_or(countAtLeast(
+      kMinStagnantChecks,
+      kStagnantPeriods * slowestPeriodSteps(d, r) / static_cast<double>(r.checkEvery)));
   r.md = mdSettings(spec, d, r, check);
   r.newton.mirror = spec.relax.mirrorSymmetry;
   r.newton.factorisation = spec.relax.factorisation;

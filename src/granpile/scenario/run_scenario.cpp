@@ -146,7 +146,7 @@ nlohmann::json summaryJson(const RunOutcome& o) {
         {"damping_window", plan.settings.md.dampingWindow},
         {"ramp_time", plan.settings.md.rampTime},
         {"abort_ke_rising_checks", plan.settings.md.abortKeRisingChecks},
-        {"abort_stagnant_checks", plan.settings.md.abortStagnantChecks},
+        {"abort_stagnant_checks", plan.settings.abortStagnantChecks},
         {"skin", plan.settings.skin}}},
       {"scenario", scenarioJson(plan.spec)},
   };

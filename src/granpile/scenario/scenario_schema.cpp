@@ -254,7 +254,8 @@ std::vector<ScenarioKey> relaxKeys() {
        "step limit; reaching it first is exit status 3",
        field<&S::relax, &RelaxSection::maxSteps>()},
       {"relax.check_every", KeyType::Integer, "-", between(1, 1e9, false), "100",
-       "steps between two checks of the stop and abort criteria",
+       "steps between two checks of the stop and abort criteria (MD and FIRE: at most a "
+       "period of the slowest mode, or 100)",
        field<&S::relax, &RelaxSection::checkEvery>()},
       {"relax.skin", KeyType::Number, "d0", between(0, 1, true), "0.05", "Verlet-list skin",
        field<&S::relax, &RelaxSection::skin>()},
@@ -267,8 +268,8 @@ std::vector<ScenarioKey> relaxKeys() {
        field<&S::relax, &RelaxSection::abortKeRisingChecks>()},
       {"relax.abort_stagnant_checks", KeyType::Integer, "-", between(10, 1e12, false),
        "max(500, checks in 40 pi/omega_1)",
-       "\"md\": abort (exit 4) when the residual has not halved for this many checks after the "
-       "ramp: the pile is not getting closer to static",
+       "\"md\" and \"fire\": abort (exit 4) when the residual has not halved for this many "
+       "checks under full gravity: the pile is not getting closer to static",
        field<&S::relax, &RelaxSection::abortStagnantChecks>()},
   };
 }

@@ -57,7 +57,7 @@ TEST(Checkpoint, EachMethodsStateReadsBackAsWritten) {
   md.previousKineticEnergy = 1.25e-9;
   md.progress = {0.125, 4200};
   md.damping = {12.5, 400, {{1, 2}, {3, 4}}, {{5, 6}, {7, 8}}, {}, {}};
-  FireState fire{{{1, 2}}, {{-3, 4}}, {0.5}, {-0.25}, {1e-6, 0.2, 15, 2}};
+  FireState fire{{{1, 2}}, {{-3, 4}}, {0.5}, {-0.25}, {1e-6, 0.2, 15, 2}, {0.0625, 900}};
   NewtonState newton{{{9, 8}, {7, 6}}};
   long checked = 0;
   for (const RelaxState& state :
@@ -85,6 +85,8 @@ TEST(Checkpoint, EachMethodsStateReadsBackAsWritten) {
     } else if (const auto* f = std::get_if<FireState>(&back.state.method)) {
       EXPECT_EQ(f->velocity, fire.velocity);
       EXPECT_EQ(f->angularVelocity, fire.angularVelocity);
+      EXPECT_EQ(f->progress.least, fire.progress.least);
+      EXPECT_EQ(f->progress.at, fire.progress.at);
       EXPECT_EQ(f->parameters.dt, 1e-6);
       EXPECT_EQ(f->parameters.positiveSteps, 15);
     } else {
