@@ -74,6 +74,7 @@ void checkWritable(const fs::path& dir, const fs::path& shown) {
 // `dir` with its links resolved, absolute and without a trailing separator, so that it has a
 // name of its own to put beside it.
 fs::path resolved(const fs::path& dir) {
+  if (dir.empty()) throw InputError("--out needs a folder's path");
   std::error_code ec;
   fs::path full = fs::weakly_canonical(fs::absolute(dir, ec), ec);
   if (ec) throw InputError(fmt::format("--out {}: {}", dir.string(), ec.message()));

@@ -130,13 +130,20 @@ int runAndWrite(RunPlan run, OutputFolder& folder, const CheckpointPolicy& polic
   return status;
 }
 
-// An explicit --checkpoint FILE: in a folder that exists, outside the run folder (which is
-// replaced whole), and never the scenario; a resumed run may replace the checkpoint it continues.
+// An explicit --checkpoint FILE: a regular file or none yet (writing it renames a new file onto
+// it, which would replace a device or a folder's link), in a folder that exists, outside the run
+// folder (which is replaced whole), and never the scenario; a resumed run may replace the
+// checkpoint it continues.
 void checkCheckpointFile(const fs::path& file, const fs::path& out,
                          const std::vector<fs::path>& inputs, bool fresh) {
   if (fresh) refuseWritingOnto(file, inputs, "--checkpoint");
-  const fs::path folder = file.parent_path().empty() ? fs::path(".") : file.parent_path();
   std::error_code ec;
+  const fs::file_status status = fs::symlink_status(file, ec);
+  if (fs::exists(status) && !fs::is_regular_file(status)) {
+    throw InputError(fmt::format(
+        "--checkpoint {}: exists and is not a regular file; give a file's path", file.string()));
+  }
+  const fs::path folder = file.parent_path().empty() ? fs::path(".") : file.parent_path();
   if (!fs::is_directory(folder, ec)) {
     throw InputError(fmt::format("--checkpoint {}: its folder does not exist", file.string()));
   }

@@ -1,6 +1,7 @@
 // The granpile command: exit codes, outputs, and that bad input never touches the output folder.
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 
 #include <cstdlib>
@@ -228,6 +229,17 @@ TEST_F(Cli, OutputFoldersHoldOneRunAndInputsAreNeverOverwritten) {
   EXPECT_EQ(readFile(disks), scenarioText);
   EXPECT_FALSE(fs::exists(dir_ / "fresh"));
   EXPECT_EQ(runGranpile("run " + disks.string() + " --out /proc/no-such-folder/out"), 2);
+  // A checkpoint is written by renaming a new file onto its path, which must not replace a
+  // folder or a FIFO (or, run as root, a device).
+  fs::create_directories(dir_ / "folder");
+  ASSERT_EQ(::mkfifo((dir_ / "fifo").c_str(), 0600), 0);
+  for (const char* target : {"folder", "fifo"}) {
+    EXPECT_EQ(runGranpile("run " + disks.string() + " --checkpoint " + (dir_ / target).string() +
+                          " --checkpoint-every 0 --out " + (dir_ / "fresh").string()),
+              2)
+        << target;
+    EXPECT_FALSE(fs::is_regular_file(dir_ / target)) << target;
+  }
   // A checkpoint inside the run folder would go with the earlier run when it is replaced.
   EXPECT_EQ(runGranpile("run " + disks.string() + " --force --checkpoint " +
                         (out / "mine.gpck").string() + " --out " + out.string()),

@@ -43,9 +43,9 @@ void writeFileAtomically(const std::filesystem::path& path,
   std::error_code ec;
   std::filesystem::rename(temp, path, ec);
   if (ec) {
+    const std::string reason = ec.message();
     std::filesystem::remove(temp, ec);
-    throw OutputError(
-        fmt::format("{}: cannot rename into place ({})", path.string(), ec.message()));
+    throw OutputError(fmt::format("{}: cannot rename into place ({})", path.string(), reason));
   }
 }
 

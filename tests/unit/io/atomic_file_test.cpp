@@ -3,6 +3,7 @@
 
 #include "granpile/io/atomic_file.hpp"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -57,6 +58,16 @@ TEST(AtomicFile, AFailedWriteLeavesTheEarlierFileAndNoTemporary) {
   EXPECT_EQ(filesIn(dir), 1);
   EXPECT_THROW(writeFileAtomically(dir / "no-such-folder" / "b.txt", "x"), OutputError);
   EXPECT_EQ(filesIn(dir), 1);
+  // A folder in the file's place: the rename fails, and the message says why.
+  fs::create_directories(dir / "c.txt" / "inside");
+  try {
+    writeFileAtomically(dir / "c.txt", "x");
+    ADD_FAILURE() << "a file renamed onto a folder";
+  } catch (const OutputError& e) {
+    EXPECT_THAT(e.what(), testing::HasSubstr("cannot rename into place"));
+    EXPECT_THAT(e.what(), testing::Not(testing::HasSubstr("Success")));
+  }
+  EXPECT_EQ(filesIn(dir), 2);
   fs::remove_all(dir);
 }
 
