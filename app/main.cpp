@@ -78,8 +78,9 @@ CLI::App* addRunCommand(CLI::App& app, RunOptions& options) {
   run->add_flag_callback(
       "--help-scenario",
       [] {
-        fmt::print("Scenario keys (TOML tables [pile], [contact], [gravity], [relax]):\n{}",
-                   scenarioKeysText());
+        fmt::print(
+            "Scenario keys (TOML tables [pile], [contact], [gravity], [relax], [disorder]):\n{}",
+            scenarioKeysText());
         throw CLI::Success();
       },
       "print every scenario key with its type, unit, range and default, and exit");

@@ -30,7 +30,7 @@ def grain_patches(run, indices):
     for k in indices:
         outline = run.outline(k)
         if outline is None:
-            patches.append(Circle((p["x"][k] / d0, p["z"][k] / d0), 0.5))
+            patches.append(Circle((p["x"][k] / d0, p["z"][k] / d0), 0.5 * p["diameter"][k] / d0))
         else:
             patches.append(Polygon(outline / d0, closed=True))
     return patches

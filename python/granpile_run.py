@@ -10,7 +10,7 @@ import os
 import numpy as np
 
 PARTICLE_COLUMNS = ["id", "layer", "fixed", "x", "z", "angle", "vx", "vz",
-                    "Sxx", "Szz", "Sxz", "Szx", "omega", "shape"]
+                    "Sxx", "Szz", "Sxz", "Szx", "omega", "shape", "diameter"]
 CONTACT_COLUMNS = ["i", "j", "cx", "cz", "nx", "nz", "overlap", "fn", "area"]
 ROW_COLUMNS = ["row", "index", "x", "X", "Sxx", "Szz", "Sxz", "Szx", "Smax", "Smin", "phi_deg",
                "angle"]

@@ -26,6 +26,7 @@ add_library(granpile_core STATIC
   granpile/linalg/refined_solve.cpp
   granpile/linalg/blas_setup.cpp
   granpile/scenario/pile_builder.cpp
+  granpile/scenario/pile_disorder.cpp
   granpile/scenario/scenario_schema.cpp
   granpile/scenario/scenario_parser.cpp
   granpile/scenario/run_plan.cpp

@@ -8,6 +8,7 @@ add_executable(granpile_tests
   unit/neighbor/verlet_list_test.cpp
   unit/integrate/gear5_test.cpp
   unit/scenario/pile_builder_test.cpp
+  unit/scenario/pile_disorder_test.cpp
   unit/scenario/scenario_errors_test.cpp
   unit/scenario/fuzz_corpus_test.cpp
   unit/scenario/coarse_start_test.cpp
@@ -32,6 +33,7 @@ add_executable(granpile_tests
   cli/cli_test.cpp
   cli/bad_scenarios_test.cpp
   cli/restart_test.cpp
+  cli/disorder_test.cpp
   cli/run_outputs_test.cpp
   cli/golden_test.cpp
 )

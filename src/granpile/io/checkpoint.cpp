@@ -127,6 +127,7 @@ void putMethod(Writer& w, const NewtonState& newton) {
 
 void putState(Writer& w, const RelaxState& s) {
   w.put<std::int64_t>(s.step);
+  w.put<std::int64_t>(s.stage);
   w.put(s.neighbors.pairs);
   w.put(s.neighbors.builtAt);
   w.put<std::int64_t>(s.neighbors.builds);
@@ -163,6 +164,7 @@ FireState getFire(Reader& r) {
 RelaxState getState(Reader& r) {
   RelaxState s;
   s.step = r.get<std::int64_t>();
+  s.stage = r.get<std::int64_t>();
   s.neighbors.pairs = r.getVector<IndexPair>();
   s.neighbors.builtAt = r.getVector<Vec2>();
   s.neighbors.builds = r.get<std::int64_t>();

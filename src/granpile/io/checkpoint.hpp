@@ -18,7 +18,7 @@
 namespace granpile {
 
 /// The checkpoint format this granpile reads and writes.
-inline constexpr std::uint32_t kCheckpointVersion = 6;  // 6: FIRE's residual progress
+inline constexpr std::uint32_t kCheckpointVersion = 6;  // 6: FIRE's progress, stages
 
 /// What a checkpoint holds.
 struct Checkpoint {

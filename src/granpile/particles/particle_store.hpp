@@ -74,6 +74,16 @@ struct ParticleStore {
     const ConvexPolygon& s = shapes[shape];
     append(pos, turn, s.circumradius(), m, m * s.inertiaPerMass(), fixed, shape, layerIndex);
   }
+  /// Gives disk `i` another radius and mass (its moment of inertia follows; a fixed disk stays
+  /// fixed).
+  void resizeDisk(std::size_t i, double r, double m) {
+    const bool fixed = isFixed(i);
+    radius[i] = r;
+    mass[i] = m;
+    inertia[i] = 0.5 * m * r * r;
+    invMass[i] = fixed ? 0.0 : 1.0 / m;
+    invInertia[i] = fixed ? 0.0 : 1.0 / inertia[i];
+  }
 
  private:
   void append(Vec2 pos, double turn, double r, double m, double momentOfInertia, bool fixed,

@@ -81,6 +81,7 @@ struct RelaxState {
   long step = 0;                                         ///< steps (Newton: iterations) done
   NeighborState neighbors;                               ///< the Verlet list
   std::variant<MdState, FireState, NewtonState> method;  ///< the method's own state
+  long stage = 0;  ///< the stage of the grains' sizes (Simulation::resized)
 };
 
 }  // namespace granpile

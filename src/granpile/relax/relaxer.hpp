@@ -26,6 +26,9 @@ class Relaxer {
   /// Continues from a state taken from a relaxer of the same method, world and settings; throws
   /// InputError when it does not fit (a checkpoint of another run).
   virtual void restore(const RelaxState& state) = 0;
+  /// The grains' sizes or masses were changed from outside: the neighbour list is built anew,
+  /// and a stepping method's not-getting-closer monitor starts over.
+  virtual void resized() { system_.neighbors.build(system_.world.particles); }
 
   PileSystem& system() { return system_; }                     ///< the world and its list
   const PileSystem& system() const { return system_; }         ///< the world and its list
@@ -47,6 +50,10 @@ class SteppedRelaxer : public Relaxer {
   /// Steps to the next multiple of checkEvery, checks, until static, aborted, stopped or at
   /// maxSteps.
   RelaxResult relax(const CheckCallback& onCheck) final;
+  void resized() override {
+    Relaxer::resized();
+    progress_ = {};
+  }
   double time() const { return static_cast<double>(step_) * settings_.dt; }  ///< s
 
  protected:

@@ -30,19 +30,35 @@ class Simulation {
   std::vector<Contact> contacts() const { return relaxer_->system().contacts(); }
 
   /// The evolving state, for a checkpoint.
-  RelaxState state() const { return relaxer_->state(); }
-  /// Continues from a state taken from a Simulation of the same world and settings.
-  void restore(const RelaxState& state) { relaxer_->restore(state); }
+  RelaxState state() const {
+    RelaxState s = relaxer_->state();
+    s.stage = stage_;
+    return s;
+  }
+  /// Continues from a state taken from a Simulation of the same world and settings (and the
+  /// same grain sizes: those of its stage).
+  void restore(const RelaxState& state) {
+    relaxer_->restore(state);
+    stage_ = state.stage;
+  }
+  /// After the caller changed the grains' sizes or masses (world()): the neighbour list and the
+  /// monitors follow, and `stage` is recorded in the states it gives.
+  void resized(long stage) {
+    relaxer_->resized();
+    stage_ = stage;
+  }
+  long stage() const { return stage_; }  ///< the stage of the last resizing, 0 before any
 
-  const World& world() const { return relaxer_->system().world; }         ///< the system
-  World& world() { return relaxer_->system().world; }                     ///< the system, for tests
-  const RelaxSettings& settings() const { return relaxer_->settings(); }  ///< the settings
+  const World& world() const { return relaxer_->system().world; }  ///< the system
+  World& world() { return relaxer_->system().world; }              ///< the system, to change it
+  const RelaxSettings& settings() const { return relaxer_->settings(); }        ///< the settings
   const VerletList& neighbors() const { return relaxer_->system().neighbors; }  ///< its list
   long steps() const { return relaxer_->steps(); }  ///< steps (Newton: iterations) done
   double time() const { return static_cast<double>(steps()) * settings().dt; }  ///< s
 
  private:
   std::unique_ptr<Relaxer> relaxer_;
+  long stage_ = 0;
 };
 
 }  // namespace granpile

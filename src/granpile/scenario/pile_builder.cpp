@@ -149,7 +149,13 @@ ParticleStore buildPile30(const Pile30Spec& spec) {
   for (int m = 1; m < layers; ++m) {
     const int count = spec.bottomCount - 3 * m;
     const double z = first + (m - 1) * rise;
-    for (int k = 0; k < count; ++k) add({rowX(k, count, spec.diameter), z}, false, m);
+    for (int k = 0; k < count; ++k) {
+      const std::array<long, 2> site = {m, k};
+      if (std::find(spec.vacancies.begin(), spec.vacancies.end(), site) != spec.vacancies.end()) {
+        continue;
+      }
+      add({rowX(k, count, spec.diameter), z}, false, m);
+    }
   }
   return p;
 }

@@ -12,8 +12,10 @@
 /// Layer 1 is then placed by bisection on the exact overlap, and a lattice on which the polygons
 /// would overlap their neighbours is refused.
 
+#include <array>
 #include <cstdint>
 #include <optional>
+#include <vector>
 
 #include "granpile/particles/particle_store.hpp"
 #include "granpile/shape/convex_polygon.hpp"
@@ -36,6 +38,8 @@ struct Pile30Spec {
   double thickness = 1.5e-3;      ///< m, out-of-plane extent: mass = density (pi d0^2/4) thickness
   double bottomSpacing = 1.5e-3;  ///< m, centre spacing of the fixed row
   std::optional<PolygonGrain> polygon{};  ///< polygons instead of disks
+  /// Lattice sites left empty: [layer M >= 1, index from the left from 0].
+  std::vector<std::array<long, 2>> vacancies{};
 };
 
 /// H = floor((L-1)/3) + 1: the number of layers, the fixed one included.
@@ -55,8 +59,8 @@ PolygonOverlap latticeOverlap(const PolygonGrain& grain, double diameter, Vec2 d
 /// disks.
 void checkPolygonLattice(const Pile30Spec& spec);
 
-/// Builds the pile at rest; particles are ordered by layer, then by x. Throws InputError when
-/// polygons would overlap their lattice neighbours.
+/// Builds the pile at rest, without its vacancies; particles are ordered by layer, then by x.
+/// Throws InputError when polygons would overlap their lattice neighbours.
 ParticleStore buildPile30(const Pile30Spec& spec);
 
 }  // namespace granpile

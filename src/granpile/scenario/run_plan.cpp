@@ -13,6 +13,7 @@
 #include "granpile/integrate/gear5.hpp"
 #include "granpile/integrate/gear5_stability.hpp"
 #include "granpile/relax/md_relax.hpp"
+#include "granpile/scenario/pile_disorder.hpp"
 #include "granpile/scenario/scenario_schema.hpp"
 
 namespace granpile {
@@ -81,6 +82,54 @@ void derivePolygonContact(const ScenarioSpec& spec, const Pile30Spec& pile, doub
 
 // Each key's own range was checked by the parser (scenario_schema.cpp); these checks involve
 // two or more keys.
+// The disorder's keys against each other and the pile; vacancies against the lattice.
+void checkDisorder(const ScenarioSpec& s, const Checker& c) {
+  const DisorderSection& d = s.disorder;
+  const bool bidisperse = d.distribution == SizeDistribution::Bidisperse;
+  for (const char* key : {"disorder.fraction", "disorder.ratio"}) {
+    if (!bidisperse && c.given(key)) {
+      c.fail(key, "applies to disorder.distribution = \"bidisperse\" only");
+    }
+  }
+  if (bidisperse && c.given("disorder.size")) {
+    c.fail("disorder.size",
+           "has no meaning for disorder.distribution = \"bidisperse\", whose "
+           "sizes are disorder.ratio d0 and d0");
+  }
+  if (d.distribution == SizeDistribution::Gaussian && !(3.0 * d.size < 1.0)) {
+    c.fail("disorder.size", fmt::format("= {} lets a gaussian diameter reach 0 within its 3 r "
+                                        "truncation: give r < 1/3",
+                                        d.size));
+  }
+  const bool disordered = isDisordered(d);
+  if (disordered && s.pile.shape == PileShape::Polygon) {
+    c.fail("disorder.size", "applies to disks only (pile.shape = \"disk\")");
+  }
+  if (disordered && s.relax.method == RelaxMethod::Newton) {
+    c.fail("relax.method",
+           "= \"newton\" does not yet relax disordered piles; use \"md\" or "
+           "\"fire\"");
+  }
+  const long layers = pileLayerCount(s.pile.bottomCount);
+  for (std::size_t k = 0; k < s.pile.vacancies.size(); ++k) {
+    const auto [row, index] = s.pile.vacancies[k];
+    const long count = s.pile.bottomCount - 3 * row;
+    const std::string entry = fmt::format("entry {} = [{}, {}]", k + 1, row, index);
+    if (row < 1 || row >= layers) {
+      c.fail("pile.vacancies",
+             fmt::format("{}: row {} is not a mobile row (1 to {})", entry, row, layers - 1));
+    }
+    if (index < 0 || index >= count) {
+      c.fail("pile.vacancies", fmt::format("{}: row {} has grains 0 to {}", entry, row, count - 1));
+    }
+    for (std::size_t j = 0; j < k; ++j) {
+      if (s.pile.vacancies[j] == s.pile.vacancies[k]) {
+        c.fail("pile.vacancies", fmt::format("{}: the same grain as entry {}", entry, j + 1));
+      }
+    }
+  }
+}
+
 void checkConsistency(const ScenarioSpec& s, const Checker& c) {
   if (s.pile.bottomSpacing && !(*s.pile.bottomSpacing < 2.0 * s.pile.diameter)) {
     c.fail("pile.bottom_spacing",
@@ -146,6 +195,7 @@ DerivedParameters deriveParameters(const ScenarioSpec& spec, const Pile30Spec& p
   const double e = spec.contact.exponent;
   const int layers = pileLayerCount(spec.pile.bottomCount);
   d.mass = grainMass(pile);
+  d.lightestMass = d.mass * lightestMassFactor(spec.disorder);
   const double weight = d.mass * spec.gravity.g;
   const double maxForce = (layers - 1) * weight / std::sqrt(3.0);
   // What the dashpot constant multiplies at the design overlap: c = mu_e delta^e for disks,
@@ -211,7 +261,7 @@ double stiffestDamping(const ScenarioSpec& spec, const DerivedParameters& d) {
   const double gamma =
       spec.relax.globalDamping.value_or(kGlobalDampingPerOmega * d.slowestFrequency);
   const bool adaptive = spec.relax.adaptiveDamping.value_or(!spec.relax.globalDamping);
-  return kLatticeModeFactor * d.linearDashpot / d.mass +
+  return kLatticeModeFactor * d.linearDashpot / d.lightestMass +
          (adaptive ? kMostDampingFactor : 1.0) * gamma;
 }
 
@@ -280,7 +330,8 @@ RelaxSettings relaxSettings(const ScenarioSpec& spec, const DerivedParameters& d
   r.method = spec.relax.method;
   // The stiffest lattice mode: omega^2 = 6 k_lin/m, and in MD (FIRE and Newton have no
   // dashpot) the damping rate of the same mode, 6 c/m, plus the largest global damping.
-  const double omegaMax = std::sqrt(kLatticeModeFactor * d.linearStiffness / d.mass);
+  // The lightest grain's: disorder makes some grains lighter than d0's.
+  const double omegaMax = std::sqrt(kLatticeModeFactor * d.linearStiffness / d.lightestMass);
   const double damping = stiffestDamping(spec, d);
   const double largestStable =
       largestStableGearStep(omegaMax, damping, kGearStabilityLimit / omegaMax);
@@ -397,12 +448,18 @@ void checkSettings(const RelaxSettings& r, const ScenarioSpec& spec, const Check
 RunPlan resolveRun(const ScenarioSpec& spec) {
   const Checker check(spec);
   checkConsistency(spec, check);
+  checkDisorder(spec, check);
 
   RunPlan plan;
   plan.spec = spec;
   const double d0 = spec.pile.diameter;
-  plan.pile = {spec.pile.bottomCount, d0, spec.pile.density, spec.pile.thickness.value_or(d0),
-               spec.pile.bottomSpacing.value_or(d0)};
+  plan.pile = {spec.pile.bottomCount,
+               d0,
+               spec.pile.density,
+               spec.pile.thickness.value_or(d0),
+               spec.pile.bottomSpacing.value_or(d0),
+               std::nullopt,
+               spec.pile.vacancies};
   if (spec.pile.shape == PileShape::Polygon) {
     plan.pile.polygon = PolygonGrain{spec.pile.sides, spec.pile.polygonSize,
                                      spec.pile.angleDegrees * std::numbers::pi / 180.0};
@@ -426,6 +483,16 @@ RunPlan resolveRun(const ScenarioSpec& spec) {
 RunPlan planRun(const ScenarioSpec& spec) {
   RunPlan plan = resolveRun(spec);
   plan.world.particles = buildPile30(plan.pile);
+  if (isDisordered(spec.disorder)) {
+    std::vector<double> target =
+        disorderedDiameters(plan.world.particles, spec.disorder, plan.pile.diameter);
+    if (spec.disorder.protocol == DisorderProtocol::Initial) {
+      resizeGrains(plan.world.particles, target, 1.0, plan.pile.diameter, plan.derived.mass,
+                   spec.disorder.mass);
+    } else {
+      plan.growTo = std::move(target);
+    }
+  }
   return plan;
 }
 

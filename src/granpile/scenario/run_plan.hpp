@@ -32,6 +32,7 @@ struct DerivedParameters {
   double slowestFrequency = 0.0;  ///< omega_1, rad/s
   double designOverlap = 0.0;     ///< m, the overlap k_e was chosen for
   double linearDashpot = 0.0;     ///< c at the design overlap, N s/m: F = -k_lin delta - c delta'
+  double lightestMass = 0.0;      ///< kg, the least grain mass the disorder allows
 };
 
 /// Everything needed to run a scenario.
@@ -42,6 +43,9 @@ struct RunPlan {
   RelaxSettings settings;     ///< fully resolved
   DerivedParameters derived;  ///< for the record
   NewtonStart newtonStart;    ///< Newton's start (scenario/coarse_start.hpp: an estimate)
+  /// disorder.protocol = "grow": every particle's final diameter, reached in
+  /// disorder.steps increments after the monodisperse pile is static; empty otherwise.
+  std::vector<double> growTo;
 };
 
 /// Validates `spec` and derives every setting, without building the pile (world.particles
@@ -59,6 +63,7 @@ inline RunPlan withoutParticles(const RunPlan& plan) {
           World{{}, plan.world.law, plan.world.gravity, plan.world.baseHeight},
           plan.settings,
           plan.derived,
+          {},
           {}};
 }
 

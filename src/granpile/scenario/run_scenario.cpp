@@ -15,9 +15,36 @@
 #include "granpile/io/csv_tables.hpp"
 #include "granpile/io/vtk_files.hpp"
 #include "granpile/scenario/coarse_start.hpp"
+#include "granpile/scenario/pile_disorder.hpp"
 #include "granpile/scenario/scenario_schema.hpp"
 
 namespace granpile {
+
+namespace {
+
+// disorder.protocol = "grow" at `stage` of disorder.steps: the grains that far from d0 to their
+// diameters.
+void growTo(ParticleStore& particles, const RunPlan& plan, long stage) {
+  resizeGrains(particles, plan.growTo,
+               static_cast<double>(stage) / static_cast<double>(plan.spec.disorder.steps),
+               plan.pile.diameter, plan.derived.mass, plan.spec.disorder.mass);
+}
+
+// Relaxes, and for disorder.protocol = "grow" (Luding's sizes "changed slowly") goes on from
+// each static state to the next stage of the grains' sizes until the last, each relaxed in turn.
+RelaxResult relaxStages(Simulation& sim, const RunPlan& plan, const CheckCallback& onCheck) {
+  RelaxResult result = sim.relax(onCheck);
+  while (!plan.growTo.empty() && result.ending == RelaxEnding::Static &&
+         sim.stage() < plan.spec.disorder.steps) {
+    const long stage = sim.stage() + 1;
+    growTo(sim.world().particles, plan, stage);
+    sim.resized(stage);
+    result = sim.relax(onCheck);
+  }
+  return result;
+}
+
+}  // namespace
 
 RunOutcome runPlan(RunPlan plan, const RunHook& hook, const RelaxState* resume,
                    const CoarseCheck& onCoarseCheck) {
@@ -27,9 +54,11 @@ RunOutcome runPlan(RunPlan plan, const RunHook& hook, const RelaxState* resume,
   if (resume == nullptr) out.coarsePiles = startFromSmallerPile(plan, onCoarseCheck);
   // A resumed Newton run starts from the checkpoint's iterate, an estimate of its own.
   if (resume != nullptr) plan.newtonStart.fromLattice = false;
-  Simulation sim(std::move(plan.world), std::move(plan.settings), std::move(plan.newtonStart));
+  // A resumed "grow" run has its checkpoint's stage of sizes.
+  if (resume != nullptr && resume->stage > 0) growTo(plan.world.particles, plan, resume->stage);
+  Simulation sim(std::move(plan.world), plan.settings, std::move(plan.newtonStart));
   if (resume != nullptr) sim.restore(*resume);
-  out.relax = sim.relax([&](const StateCheck& c) { return !hook || hook(c, sim); });
+  out.relax = relaxStages(sim, plan, [&](const StateCheck& c) { return !hook || hook(c, sim); });
   out.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   out.particles = sim.world().particles;
   out.contacts = sim.contacts();
@@ -89,6 +118,20 @@ nlohmann::json newtonJson(const NewtonReport& r, const RunOutcome& o) {
           {"residuals", r.residuals}};
 }
 
+// The disorder of the pile, null for a monodisperse lattice without vacancies. Its sizes'
+// misfit (the spread of the diameters, r d0, or |ratio - 1| d0) over the overlap gravity makes
+// at the bottom (the design overlap) says whether sizes or weight decide the contacts.
+nlohmann::json disorderJson(const RunOutcome& o) {
+  const ScenarioSpec& spec = o.plan.spec;
+  const DisorderSection& d = spec.disorder;
+  if (!isDisordered(d) && spec.pile.vacancies.empty()) return nullptr;
+  const double spread =
+      d.distribution == SizeDistribution::Bidisperse ? std::abs(d.ratio - 1.0) : d.size;
+  return {{"vacancies", spec.pile.vacancies.size()},
+          {"stages_done", o.finalState.stage},
+          {"misfit_over_overlap", spread * o.plan.pile.diameter / o.plan.derived.designOverlap}};
+}
+
 nlohmann::json regionJson(const RegionCounts& r) {
   return {{"horizontal_closed", r.horizontalClosed},
           {"horizontal_open", r.horizontalOpen},
@@ -124,6 +167,7 @@ nlohmann::json summaryJson(const RunOutcome& o) {
       {"max_residual_force_over_weight", o.relax.last.maxResidual},
       {"max_residual_torque_over_weight_radius", o.relax.last.maxTorqueResidual},
       {"shapes", shapesJson(o.particles)},
+      {"disorder", disorderJson(o)},
       {"row1_sum_Szz_dX", o.analysis.row1SumSzzDx},
       {"row1_center_Sxx_over_Szz", o.analysis.row1CentreSxxOverSzz},
       {"bottom_load_over_weight", o.analysis.bottomLoadOverWeight},

@@ -74,6 +74,23 @@ KeyValue readValue(const ScenarioSpec& spec, const std::string& key, const Scena
       }
       return static_cast<long>(it - choices.begin());
     }
+    case KeyType::IntegerPairs: {
+      const toml::array* list = node.as_array();
+      if (list == nullptr) throw bad(gotType(node));
+      IntegerPairs pairs;
+      for (const toml::node& entry : *list) {
+        const toml::array* pair = entry.as_array();
+        const auto first =
+            pair && pair->size() == 2 ? (*pair)[0].value_exact<int64_t>() : std::nullopt;
+        const auto second =
+            pair && pair->size() == 2 ? (*pair)[1].value_exact<int64_t>() : std::nullopt;
+        if (!first || !second) {
+          throw bad(fmt::format("entry {} is not a pair of integers", pairs.size() + 1));
+        }
+        pairs.push_back({static_cast<long>(*first), static_cast<long>(*second)});
+      }
+      return pairs;
+    }
   }
   throw bad("unknown kind");
 }

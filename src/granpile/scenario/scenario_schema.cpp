@@ -51,6 +51,8 @@ void assign(T& to, const KeyValue& v) {
     to = static_cast<T>(std::get<long>(v));
   } else if constexpr (std::is_floating_point_v<T>) {
     to = std::get<double>(v);
+  } else if constexpr (std::is_same_v<T, IntegerPairs>) {
+    to = std::get<IntegerPairs>(v);
   } else {
     to = std::get<std::string>(v);
   }
@@ -146,6 +148,53 @@ std::vector<ScenarioKey> pileKeys() {
        "polygons: direction of one vertex, counterclockwise from +x (0: corners face the "
        "lattice neighbours)",
        field<&S::pile, &PileSection::angleDegrees>()},
+      {"pile.vacancies",
+       KeyType::IntegerPairs,
+       "-",
+       {},
+       "[]",
+       "grains removed from the lattice, [[row, index], ...]: row M >= 1, index from the left "
+       "from 0",
+       field<&S::pile, &PileSection::vacancies>()},
+  };
+}
+
+// [disorder]
+std::vector<ScenarioKey> disorderKeys() {
+  return {
+      {"disorder.size", KeyType::Number, "-", below(0, 1), "0",
+       "r: d_i = d0 (1 + xi_i) for every mobile grain, xi_i uniform in [-r/2, r/2] (gaussian: "
+       "r is the standard deviation, truncated at 3 r)",
+       field<&S::disorder, &DisorderSection::size>()},
+      {"disorder.distribution", KeyType::Text, "-", oneOf({"uniform", "gaussian", "bidisperse"}),
+       "\"uniform\"",
+       "how xi is drawn; \"bidisperse\": disorder.fraction of the grains have "
+       "disorder.ratio d0, the others d0",
+       field<&S::disorder, &DisorderSection::distribution>()},
+      {"disorder.fraction", KeyType::Number, "-", between(0, 1, false), "0.5",
+       "bidisperse: the share of grains of disorder.ratio d0",
+       field<&S::disorder, &DisorderSection::fraction>()},
+      {"disorder.ratio", KeyType::Number, "-", between(0.5, 2, false), "1",
+       "bidisperse: their diameter over d0", field<&S::disorder, &DisorderSection::ratio>()},
+      {"disorder.seed", KeyType::Integer, "-", between(0, 9.007199254740992e15, false), "1",
+       "the random seed: the same seed gives the same pile on any machine and thread count",
+       field<&S::disorder, &DisorderSection::seed>()},
+      {"disorder.mass", KeyType::Text, "-", oneOf({"area", "constant"}), "\"area\"",
+       "grain masses follow the area at pile.density (\"area\") or stay that of d0",
+       field<&S::disorder, &DisorderSection::mass>()},
+      {"disorder.protocol", KeyType::Text, "-", oneOf({"grow", "initial"}), "\"grow\"",
+       "\"grow\": settle the monodisperse pile, then change the diameters from d0 to d_i in "
+       "disorder.steps increments, relaxing after each; \"initial\": the sizes from the start",
+       field<&S::disorder, &DisorderSection::protocol>()},
+      {"disorder.steps", KeyType::Integer, "-", between(1, 1000, false), "10",
+       "\"grow\": the number of increments", field<&S::disorder, &DisorderSection::steps>()},
+      {"disorder.bottom",
+       KeyType::Boolean,
+       "-",
+       {},
+       "false",
+       "whether the fixed bottom row is disordered too",
+       field<&S::disorder, &DisorderSection::bottom>()},
   };
 }
 
@@ -279,7 +328,7 @@ std::vector<ScenarioKey> relaxKeys() {
 const std::vector<ScenarioKey>& scenarioKeys() {
   static const std::vector<ScenarioKey> keys = [] {
     std::vector<ScenarioKey> all;
-    for (auto&& section : {pileKeys(), contactKeys(), gravityKeys(), relaxKeys()}) {
+    for (auto&& section : {pileKeys(), contactKeys(), gravityKeys(), relaxKeys(), disorderKeys()}) {
       all.insert(all.end(), section.begin(), section.end());
     }
     return all;
@@ -320,6 +369,8 @@ std::string_view keyTypeName(KeyType type) {
       return "a boolean";
     case KeyType::Text:
       return "a string";
+    case KeyType::IntegerPairs:
+      return "an array of [integer, integer] pairs";
   }
   return "a value";
 }

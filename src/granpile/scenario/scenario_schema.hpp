@@ -7,6 +7,7 @@
 /// Checks that involve two keys (contradictory options, a time step against the stiffness)
 /// live in planRun(), which sees the whole scenario.
 
+#include <array>
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -19,10 +20,13 @@
 namespace granpile {
 
 /// The TOML type a key takes.
-enum class KeyType { Integer, Number, Boolean, Text };
+enum class KeyType { Integer, Number, Boolean, Text, IntegerPairs };
+
+/// An array of [integer, integer] pairs (pile.vacancies).
+using IntegerPairs = std::vector<std::array<long, 2>>;
 
 /// A key's value after type checking.
-using KeyValue = std::variant<long, double, bool, std::string>;
+using KeyValue = std::variant<long, double, bool, std::string, IntegerPairs>;
 
 /// What values a key accepts: a predicate and its description ("> 0", "in (0, 0.1]"), or for
 /// an enumerated text key its choices, which the parser turns into their index (the enum's

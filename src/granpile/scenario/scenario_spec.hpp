@@ -5,6 +5,7 @@
 /// fills this (enumerated text keys as enums, scenario_schema.hpp); planRun() turns it into a World
 /// and RelaxSettings.
 
+#include <array>
 #include <map>
 #include <optional>
 #include <string>
@@ -29,6 +30,28 @@ struct PileSection {
   int sides = 12;                       ///< polygons: vertices of the regular polygon
   PolygonSize polygonSize = PolygonSize::Circumscribed;  ///< polygons: which diameter is d0
   double angleDegrees = 0.0;  ///< polygons: direction of one vertex from +x
+  /// Grains removed from the lattice: [row M >= 1, index from the left from 0].
+  std::vector<std::array<long, 2>> vacancies;
+};
+
+/// How the grains' size fluctuations xi are drawn (d_i = d0 (1 + xi)).
+enum class SizeDistribution { Uniform, Gaussian, Bidisperse };
+/// How a disordered grain's mass follows its size.
+enum class DisorderMass { Area, Constant };
+/// When the sizes are put on the pile.
+enum class DisorderProtocol { Grow, Initial };
+
+/// [disorder]
+struct DisorderSection {
+  double size = 0.0;  ///< r: uniform xi in [-r/2, r/2], gaussian sd, (bidisperse: unused)
+  SizeDistribution distribution = SizeDistribution::Uniform;
+  double fraction = 0.5;  ///< bidisperse: the share of grains of `ratio` d0
+  double ratio = 1.0;     ///< bidisperse: their diameter over d0
+  long seed = 1;          ///< the same seed, the same pile
+  DisorderMass mass = DisorderMass::Area;
+  DisorderProtocol protocol = DisorderProtocol::Grow;
+  int steps = 10;       ///< "grow": equal increments from d0 to d_i, relaxed after each
+  bool bottom = false;  ///< whether the fixed bottom row is disordered too
 };
 
 /// [contact]
@@ -81,6 +104,7 @@ struct ScenarioSpec {
   ContactSection contact;
   GravitySection gravity;
   RelaxSection relax;
+  DisorderSection disorder;
   /// Where each key that was set came from: "file.toml:12" or "--set". Used in error messages.
   std::map<std::string, std::string> origin;
   std::string source;                  ///< the scenario file's path (or a stand-in name)

@@ -38,17 +38,18 @@ TEST(CsvTables, ParticlesCsvHoldsEveryParticleAsWritten) {
   ASSERT_EQ(lines.size(), o.particles.size() + 1);
   EXPECT_EQ(lines[0],
             (std::vector<std::string>{"id", "layer", "fixed", "x", "z", "angle", "vx", "vz", "Sxx",
-                                      "Szz", "Sxz", "Szx", "omega", "shape"}));
+                                      "Szz", "Sxz", "Szx", "omega", "shape", "diameter"}));
   long checked = 0;
   for (std::size_t i = 0; i < o.particles.size(); ++i) {
     const auto& c = lines[i + 1];
-    ASSERT_EQ(c.size(), 14u);
+    ASSERT_EQ(c.size(), 15u);
     EXPECT_EQ(std::stol(c[0]), static_cast<long>(i));
     EXPECT_EQ(std::stoi(c[1]), o.particles.layer[i]);
     EXPECT_EQ(c[2] == "1", o.particles.isFixed(i));
     EXPECT_EQ(std::stod(c[3]), o.particles.position[i].x);  // exactly: shortest round-trip form
     EXPECT_EQ(std::stod(c[4]), o.particles.position[i].z);
     EXPECT_EQ(std::stod(c[9]), o.analysis.stress[i].zz);
+    EXPECT_EQ(std::stod(c[14]), 2.0 * o.particles.radius[i]);
     ++checked;
   }
   EXPECT_GT(checked, 10);

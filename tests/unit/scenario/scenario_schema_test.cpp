@@ -82,7 +82,9 @@ TEST(ScenarioSchema, EnumeratedKeysTakeTheirChoicesOnly) {
                                                   key.allowed.text)));
     }
   }
-  EXPECT_EQ(checked, 4);  // pile.shape, pile.polygon_size, relax.method, relax.factorisation
+  // pile.shape, pile.polygon_size, relax.method, relax.factorisation, disorder.distribution,
+  // disorder.mass, disorder.protocol
+  EXPECT_EQ(checked, 7);
 }
 
 }  // namespace

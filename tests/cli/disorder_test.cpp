@@ -1,0 +1,114 @@
+// Disordered piles from the command line: r = 0 is the monodisperse pile bit for bit; grown
+// disorder and vacancies settle (FIRE) with the bottom carrying the actual weight; a "grow" run
+// cut short at one of its stages resumes there, bit for bit.
+
+#include <gmock/gmock.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+#include "cli_support.hpp"
+#include "granpile/io/checkpoint.hpp"
+
+namespace granpile::testing_cli {
+namespace {
+
+constexpr const char* kFiles[] = {"particles.csv", "contacts.csv", "rows.csv"};
+constexpr const char* kGrown =
+    "[pile]\nL = 20\n[disorder]\nsize = 0.0333333\nseed = 5\n[relax]\nmethod = \"fire\"\n";
+
+class Disorder : public CliTest {
+ protected:
+  nlohmann::json summary(const std::string& run) {
+    return nlohmann::json::parse(readFile(dir_ / run / "summary.json"));
+  }
+  void expectSameFiles(const std::string& a, const std::string& b) {
+    for (const char* name : kFiles) {
+      EXPECT_TRUE(readFile(dir_ / a / name) == readFile(dir_ / b / name)) << name << " differs";
+    }
+  }
+};
+
+TEST_F(Disorder, NoSizeDisorderIsTheMonodispersePileBitForBit) {
+  const fs::path plain = write("plain.toml", "[pile]\nL = 20\n");
+  ASSERT_EQ(granpile("run " + plain.string() + " --out " + (dir_ / "a").string()).status, 0);
+  ASSERT_EQ(granpile("run " + plain.string() +
+                     " --set disorder.size=0 --set disorder.seed=99 --set "
+                     "disorder.protocol='\"initial\"' --out " +
+                     (dir_ / "b").string())
+                .status,
+            0);
+  expectSameFiles("a", "b");
+  EXPECT_TRUE(summary("a")["disorder"].is_null());
+  EXPECT_EQ(summary("a")["derived"]["dt"], summary("b")["derived"]["dt"]);
+}
+
+TEST_F(Disorder, GrownDisorderSettlesOnTheActualWeightAndOneSeedGivesOnePile) {
+  const fs::path scenario = write("grown.toml", kGrown);
+  for (const char* run : {"a", "b"}) {
+    const Invocation r = granpile("run " + scenario.string() + " --out " + (dir_ / run).string());
+    ASSERT_EQ(r.status, 0) << r.stderrText;
+  }
+  const auto s = summary("a");
+  EXPECT_TRUE(s["converged"].get<bool>());
+  EXPECT_EQ(s["disorder"]["stages_done"], 10);
+  EXPECT_NEAR(s["bottom_load_over_weight"].get<double>(), 1.0, 1e-6);
+  // r d0 over the design overlap 1e-4 d0.
+  EXPECT_NEAR(s["disorder"]["misfit_over_overlap"].get<double>(), 333.333, 1e-3);
+  expectSameFiles("a", "b");
+  // particles.csv gives each grain its drawn diameter: d0 for the fixed row (disorder.bottom is
+  // off), within d0 (1 +- r/2) and not d0 for the mobile ones.
+  std::istringstream particles(readFile(dir_ / "a/particles.csv"));
+  std::string line;
+  std::getline(particles, line);
+  long mobile = 0;
+  while (std::getline(particles, line)) {
+    const double diameter = std::stod(line.substr(line.rfind(',') + 1));
+    const bool fixed = line.find(",0,1,") != std::string::npos;  // id,layer 0,fixed 1
+    if (fixed) {
+      EXPECT_EQ(diameter, 1.5e-3) << line;
+    } else {
+      EXPECT_NE(diameter, 1.5e-3) << line;
+      EXPECT_LE(std::abs(diameter / 1.5e-3 - 1.0), 0.5 * 0.0333333 + 1e-15) << line;
+      ++mobile;
+    }
+  }
+  EXPECT_EQ(mobile, s["n_mobile"].get<long>());
+}
+
+TEST_F(Disorder, AVacancyTakesExactlyOneGrainsWeightOffTheBottom) {
+  const std::string fire = "[relax]\nmethod = \"fire\"\n";
+  const fs::path full = write("full.toml", "[pile]\nL = 20\n" + fire);
+  const fs::path holed = write("holed.toml", "[pile]\nL = 20\nvacancies = [[2, 3]]\n" + fire);
+  ASSERT_EQ(granpile("run " + full.string() + " --out " + (dir_ / "full").string()).status, 0);
+  ASSERT_EQ(granpile("run " + holed.string() + " --out " + (dir_ / "holed").string()).status, 0);
+  const auto a = summary("full");
+  const auto b = summary("holed");
+  EXPECT_EQ(b["n_mobile"].get<long>() + 1, a["n_mobile"].get<long>());
+  EXPECT_EQ(b["disorder"]["vacancies"], 1);
+  // The bottom's load in grain weights: all mobile grains, one fewer with the vacancy.
+  const double loadFull = a["bottom_load_over_weight"].get<double>() * a["n_mobile"].get<double>();
+  const double loadHoled = b["bottom_load_over_weight"].get<double>() * b["n_mobile"].get<double>();
+  EXPECT_NEAR(loadFull - loadHoled, 1.0, 1e-4);
+}
+
+TEST_F(Disorder, AGrowRunCutShortResumesAtItsStageBitForBit) {
+  const fs::path scenario = write("grown.toml", kGrown);
+  ASSERT_EQ(granpile("run " + scenario.string() + " --out " + (dir_ / "whole").string()).status, 0);
+  const Invocation cut = granpile("run " + scenario.string() +
+                                  " --set relax.max_steps=3000 --out " + (dir_ / "cut").string());
+  ASSERT_EQ(cut.status, 3) << cut.stderrText;
+  const Checkpoint c = readCheckpoint(dir_ / "cut/checkpoint.gpck");
+  EXPECT_GT(c.state.stage, 0);
+  EXPECT_LT(c.state.stage, 10);
+  const Invocation resumed =
+      granpile("run --resume " + (dir_ / "cut/checkpoint.gpck").string() +
+               " --set relax.max_steps=2000000 --out " + (dir_ / "resumed").string());
+  ASSERT_EQ(resumed.status, 0) << resumed.stderrText;
+  expectSameFiles("whole", "resumed");
+}
+
+}  // namespace
+}  // namespace granpile::testing_cli
