@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "ensemble_command.hpp"
 #include "exit_status.hpp"
 #include "granpile/core/errors.hpp"
 #include "granpile/core/thread_environment.hpp"
@@ -95,6 +96,27 @@ CLI::App* addRunCommand(CLI::App& app, RunOptions& options) {
   return run;
 }
 
+CLI::App* addEnsembleCommand(CLI::App& app, EnsembleOptions& options) {
+  CLI::App* ensemble = app.add_subcommand(
+      "ensemble", "run realisations of a disordered pile (seeds S, S+1, ...) and average them");
+  ensemble->add_option("SCENARIO", options.scenario, "scenario file (TOML)")->required();
+  ensemble->add_option("--realisations", options.realisations, "how many realisations")
+      ->required()
+      ->check(CLI::Range(1L, 1000000L));
+  ensemble->add_option("--out", options.out, "output folder")->required();
+  ensemble->add_option("--seed", options.seed, "the first realisation's disorder.seed")
+      ->capture_default_str()
+      ->check(CLI::Range(0L, 9007199254740992L));
+  ensemble->add_option("--set", options.overrides, "override a scenario key")
+      ->allow_extra_args(false);
+  ensemble->add_flag("--keep-all", options.keepAll,
+                     "keep every realisation's full outputs (default: rows.csv, summary.json)");
+  ensemble->add_option("--threads", options.threads, "realisations run at once (default: cores)")
+      ->check(CLI::Range(1L, kMaxThreadsPerLevel));
+  ensemble->add_flag("--force", options.force, "replace an earlier run in the output folder");
+  return ensemble;
+}
+
 struct ReproduceOptions {
   std::string out = "results/paper";
   std::string scenarios = GRANPILE_SOURCE_DIR "/scenarios/paper";
@@ -145,9 +167,11 @@ int main(int argc, char** argv) {
   RunOptions runOptions;
   ReproduceOptions reproduceOptions;
   PlotOptions plotOptions;
+  EnsembleOptions ensembleOptions;
   const CLI::App* run = addRunCommand(app, runOptions);
   const CLI::App* reproduce = addReproduceCommand(app, reproduceOptions);
   addPlotCommand(app, plotOptions);
+  const CLI::App* ensemble = addEnsembleCommand(app, ensembleOptions);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -157,6 +181,7 @@ int main(int argc, char** argv) {
   try {
     catchStopSignals();
     if (*run) return runCommand(runOptions);
+    if (*ensemble) return ensembleCommand(ensembleOptions);
     if (*reproduce) return reproduceCommand(reproduceOptions.out, reproduceOptions.scenarios);
     return plotCommand(plotOptions);
   } catch (const InputError& e) {

@@ -16,12 +16,28 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// What `granpile run` and `granpile plot` write into a run folder (docs/outputs.md).
-const std::set<std::string> kRunFiles = {"particles.csv", "contacts.csv",   "rows.csv",
-                                         "particles.vtu", "contacts.vtu",   "polygons.vtu",
-                                         "summary.json",  "checkpoint.gpck"};
+// What `granpile run`, `ensemble` and `plot` write into a run folder (docs/outputs.md).
+const std::set<std::string> kRunFiles = {
+    "particles.csv",     "contacts.csv",         "rows.csv",     "particles.vtu",
+    "contacts.vtu",      "polygons.vtu",         "summary.json", "checkpoint.gpck",
+    "ensemble_rows.csv", "ensemble_summary.json"};
+
+bool isRunFile(const fs::directory_entry& entry);
+
+// An ensemble's realisation: a folder of one run's files.
+bool isRealisation(const fs::directory_entry& entry) {
+  if (!entry.is_directory() || !entry.path().filename().string().starts_with("realisation-")) {
+    return false;
+  }
+  std::error_code ec;
+  for (const auto& inside : fs::directory_iterator(entry.path(), ec)) {
+    if (!isRunFile(inside)) return false;
+  }
+  return !ec;
+}
 
 bool isRunFile(const fs::directory_entry& entry) {
+  if (isRealisation(entry)) return true;
   if (!entry.is_regular_file()) return false;
   const std::string name = entry.path().filename().string();
   const std::string ext = entry.path().extension().string();
@@ -56,7 +72,7 @@ std::vector<fs::path> runFilesIn(const fs::path& dir, const fs::path& shown) {
 bool removeRun(const fs::path& dir, const std::vector<fs::path>& inputs) {
   std::error_code ec;
   for (const auto& entry : fs::directory_iterator(dir, ec)) {
-    if (isRunFile(entry) && !isInput(entry.path(), inputs)) fs::remove(entry.path(), ec);
+    if (isRunFile(entry) && !isInput(entry.path(), inputs)) fs::remove_all(entry.path(), ec);
   }
   return fs::remove(dir, ec);  // fails, leaving it, when it is not empty
 }
@@ -139,7 +155,7 @@ OutputFolder::OutputFolder(fs::path dir, bool replace, const std::vector<fs::pat
     }
     for (const fs::path& file : files) {
       if (!isInput(file, inputs_)) {
-        fs::remove(file);
+        fs::remove_all(file);
       } else {
         stagedInputs_.emplace_back(file, inodeOf(file));
       }

@@ -32,6 +32,7 @@ add_library(granpile_core STATIC
   granpile/scenario/run_plan.cpp
   granpile/scenario/coarse_start.cpp
   granpile/analysis/stress.cpp
+  granpile/analysis/ensemble_profile.cpp
   granpile/analysis/pile_analysis.cpp
   granpile/io/atomic_file.cpp
   granpile/io/input_file.cpp

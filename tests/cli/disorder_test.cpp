@@ -2,12 +2,14 @@
 // disorder and vacancies settle (FIRE) with the bottom carrying the actual weight; a "grow" run
 // cut short at one of its stages resumes there, bit for bit.
 
+#include <fmt/format.h>
 #include <gmock/gmock.h>
 
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "cli_support.hpp"
 #include "granpile/io/checkpoint.hpp"
@@ -108,6 +110,68 @@ TEST_F(Disorder, AGrowRunCutShortResumesAtItsStageBitForBit) {
                " --set relax.max_steps=2000000 --out " + (dir_ / "resumed").string());
   ASSERT_EQ(resumed.status, 0) << resumed.stderrText;
   expectSameFiles("whole", "resumed");
+}
+
+// Column `name` of a CSV file's lines, as numbers.
+std::vector<double> column(const std::string& text, const std::string& name) {
+  std::istringstream in(text);
+  std::string line;
+  std::getline(in, line);
+  std::size_t at = 0;
+  for (std::size_t start = 0, k = 0;; ++k) {
+    const std::size_t end = line.find(',', start);
+    if (line.substr(start, end - start) == name) at = k;
+    if (end == std::string::npos) break;
+    start = end + 1;
+  }
+  std::vector<double> values;
+  while (std::getline(in, line)) {
+    std::size_t start = 0;
+    for (std::size_t k = 0; k < at; ++k) start = line.find(',', start) + 1;
+    values.push_back(std::stod(line.substr(start, line.find(',', start) - start)));
+  }
+  return values;
+}
+
+// An ensemble's files do not depend on the thread count; each realisation is the single run of
+// its seed (a cluster's job array gives the same), and the ensemble's mean and standard
+// deviation are those of the realisations' own rows.
+TEST_F(Disorder, AnEnsembleIsItsRealisationsAveraged) {
+  const fs::path scenario = write("grown.toml", kGrown);
+  for (const char* threads : {"1", "2"}) {
+    const Invocation r =
+        granpile(fmt::format("ensemble {} --realisations 4 --seed 11 --threads {} --out {}",
+                             scenario.string(), threads, (dir_ / threads).string()));
+    ASSERT_EQ(r.status, 0) << r.stderrText;
+  }
+  EXPECT_TRUE(readFile(dir_ / "1/ensemble_rows.csv") == readFile(dir_ / "2/ensemble_rows.csv"));
+  const auto summary = nlohmann::json::parse(readFile(dir_ / "1/ensemble_summary.json"));
+  EXPECT_EQ(summary["converged"], 4);
+  EXPECT_EQ(summary["seeds"], nlohmann::json({11, 12, 13, 14}));
+  ASSERT_EQ(granpile("run " + scenario.string() + " --set disorder.seed=13 --out " +
+                     (dir_ / "alone").string())
+                .status,
+            0);
+  EXPECT_TRUE(readFile(dir_ / "alone/rows.csv") == readFile(dir_ / "1/realisation-13/rows.csv"));
+
+  std::vector<std::vector<double>> szz;
+  for (int seed = 11; seed <= 14; ++seed) {
+    szz.push_back(column(readFile(dir_ / fmt::format("1/realisation-{}/rows.csv", seed)), "Szz"));
+  }
+  const std::string rows = readFile(dir_ / "1/ensemble_rows.csv");
+  const std::vector<double> mean = column(rows, "Szz_mean");
+  const std::vector<double> sd = column(rows, "Szz_sd");
+  const std::vector<double> se = column(rows, "Szz_se");
+  ASSERT_EQ(mean.size(), szz[0].size());
+  for (std::size_t i = 0; i < mean.size(); ++i) {
+    double m = 0.0;
+    for (const auto& run : szz) m += run[i] / 4.0;
+    double v = 0.0;
+    for (const auto& run : szz) v += (run[i] - m) * (run[i] - m) / 3.0;
+    EXPECT_NEAR(mean[i], m, 1e-12 * (1.0 + std::abs(m))) << i;
+    EXPECT_NEAR(sd[i], std::sqrt(v), 1e-9 * (1.0 + std::sqrt(v))) << i;
+    EXPECT_NEAR(se[i], sd[i] / 2.0, 1e-15 + 1e-12 * sd[i]) << i;
+  }
 }
 
 }  // namespace

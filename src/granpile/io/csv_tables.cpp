@@ -45,4 +45,22 @@ void writeRowsCsv(TextStream& out, const ParticleStore& p, const PileAnalysis& a
   }
 }
 
+void writeEnsembleRowsCsv(TextStream& out, const EnsembleProfile& e) {
+  auto it = out.it();
+  fmt::format_to(it, "row,index,X");
+  for (const char* q : kEnsembleQuantities) fmt::format_to(it, ",{0}_mean,{0}_sd,{0}_se", q);
+  fmt::format_to(it, "\n");
+  int index = 0;
+  for (std::size_t i = 0; i < e.grains(); ++i) {
+    index = (i > 0 && e.layer(i) == e.layer(i - 1)) ? index + 1 : 0;
+    fmt::format_to(it, "{},{},{}", e.layer(i), index, e.meanX(i));
+    for (std::size_t q = 0; q < kEnsembleQuantities.size(); ++q) {
+      const EnsembleStat s = e.stat(i, q);
+      fmt::format_to(it, ",{},{},{}", s.mean, s.sd, s.se);
+    }
+    fmt::format_to(it, "\n");
+    out.pass();
+  }
+}
+
 }  // namespace granpile

@@ -3,6 +3,7 @@
 
 #include <span>
 
+#include "granpile/analysis/ensemble_profile.hpp"
 #include "granpile/analysis/pile_analysis.hpp"
 #include "granpile/contact/contact.hpp"
 #include "granpile/io/text_stream.hpp"
@@ -10,7 +11,7 @@
 
 namespace granpile {
 
-/// particles.csv: id,layer,fixed,x,z,angle,vx,vz,Sxx,Szz,Sxz,Szx,omega,shape.
+/// particles.csv: id,layer,fixed,x,z,angle,vx,vz,Sxx,Szz,Sxz,Szx,omega,shape,diameter.
 void writeParticlesCsv(TextStream& out, const ParticleStore& particles,
                        const PileAnalysis& analysis);
 
@@ -19,5 +20,9 @@ void writeContactsCsv(TextStream& out, std::span<const Contact> contacts);
 
 /// rows.csv: row,index,x,X,Sxx,Szz,Sxz,Szx,Smax,Smin,phi_deg,angle, one line per particle.
 void writeRowsCsv(TextStream& out, const ParticleStore& particles, const PileAnalysis& analysis);
+
+/// ensemble_rows.csv: row,index,X (the mean), then for each of Sxx, Szz, Sxz, Szx, Smax, Smin, phi
+/// its _mean, _sd and _se, one line per grain.
+void writeEnsembleRowsCsv(TextStream& out, const EnsembleProfile& profile);
 
 }  // namespace granpile

@@ -196,16 +196,21 @@ nlohmann::json summaryJson(const RunOutcome& o) {
   };
 }
 
-void writeRunOutputs(const std::filesystem::path& dir, const RunOutcome& o) {
+void writeRunOutputs(const std::filesystem::path& dir, const RunOutcome& o, RunFiles which) {
   using Text = std::function<void(TextStream&)>;
   std::vector<std::pair<const char*, Text>> files = {
-      {"particles.csv", [&](TextStream& out) { writeParticlesCsv(out, o.particles, o.analysis); }},
-      {"contacts.csv", [&](TextStream& out) { writeContactsCsv(out, o.contacts); }},
-      {"rows.csv", [&](TextStream& out) { writeRowsCsv(out, o.particles, o.analysis); }},
-      {"particles.vtu", [&](TextStream& out) { writeParticlesVtu(out, o.particles, o.analysis); }},
-      {"contacts.vtu", [&](TextStream& out) { writeContactsVtu(out, o.particles, o.contacts); }},
-  };
-  if (!o.particles.shapes.empty()) {
+      {"rows.csv", [&](TextStream& out) { writeRowsCsv(out, o.particles, o.analysis); }}};
+  if (which == RunFiles::All)
+    files = {
+        {"particles.csv",
+         [&](TextStream& out) { writeParticlesCsv(out, o.particles, o.analysis); }},
+        {"contacts.csv", [&](TextStream& out) { writeContactsCsv(out, o.contacts); }},
+        {"rows.csv", [&](TextStream& out) { writeRowsCsv(out, o.particles, o.analysis); }},
+        {"particles.vtu",
+         [&](TextStream& out) { writeParticlesVtu(out, o.particles, o.analysis); }},
+        {"contacts.vtu", [&](TextStream& out) { writeContactsVtu(out, o.particles, o.contacts); }},
+    };
+  if (which == RunFiles::All && !o.particles.shapes.empty()) {
     files.emplace_back("polygons.vtu",
                        [&](TextStream& out) { writePolygonsVtu(out, o.particles, o.analysis); });
   }

@@ -41,8 +41,14 @@ RunOutcome runPlan(RunPlan plan, const RunHook& hook = {}, const RelaxState* res
 /// summary.json's content (docs/outputs.md).
 nlohmann::json summaryJson(const RunOutcome& outcome);
 
+/// Which of a run's files to write: all of them, or rows.csv and summary.json alone (an
+/// ensemble's realisations).
+enum class RunFiles { All, RowsAndSummary };
+
 /// Writes particles.csv, contacts.csv, rows.csv, particles.vtu, contacts.vtu and summary.json
-/// into the folder `dir`, each atomically, summary.json last (OutputError if one cannot be).
-void writeRunOutputs(const std::filesystem::path& dir, const RunOutcome& outcome);
+/// into the folder `dir` (or those of `which`), each atomically, summary.json last (OutputError
+/// if one cannot be).
+void writeRunOutputs(const std::filesystem::path& dir, const RunOutcome& outcome,
+                     RunFiles which = RunFiles::All);
 
 }  // namespace granpile
