@@ -138,15 +138,20 @@ struct PlotOptions {
   int row = 1;
   std::string field;
   std::string out;
+  std::string reference;
 };
 
 CLI::App* addPlotCommand(CLI::App& app, PlotOptions& options) {
   CLI::App* plot = app.add_subcommand("plot", "draw the figures of one run folder");
-  plot->add_option("RUN_DIR", options.runDir, "a folder written by 'granpile run'")->required();
+  plot->add_option("RUN_DIR", options.runDir,
+                   "a folder written by 'granpile run' or 'granpile ensemble'")
+      ->required();
   plot->add_option("--row", options.row, "layer of the row profiles")->capture_default_str();
   plot->add_option("--field", options.field, "also draw a stress map of this field")
       ->check(CLI::IsMember({"Szz", "ratio", "phi"}));
   plot->add_option("--out", options.out, "folder for the figures (default: RUN_DIR)");
+  plot->add_option("--reference", options.reference,
+                   "an ensemble's figures: a run folder whose row profile to draw beside them");
   return plot;
 }
 
@@ -154,6 +159,7 @@ int plotCommand(const PlotOptions& o) {
   std::vector<std::string> args = {o.runDir, "--row", std::to_string(o.row)};
   if (!o.field.empty()) args.insert(args.end(), {"--field", o.field});
   if (!o.out.empty()) args.insert(args.end(), {"--out", o.out});
+  if (!o.reference.empty()) args.insert(args.end(), {"--reference", o.reference});
   return runPythonScript("plot_run.py", args);
 }
 

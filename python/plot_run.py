@@ -1,5 +1,6 @@
 """granpile plot: figures of one run folder (contact network, row profiles, principal axes,
-and with --field a stress map). Reads only the documented output files."""
+and with --field a stress map), or of an ensemble folder (plot_ensemble.py). Reads only the
+documented output files."""
 
 import argparse
 import os
@@ -10,6 +11,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import matplotlib.pyplot as plt  # noqa: E402
 
 import granpile_figures as figures  # noqa: E402
+import plot_ensemble  # noqa: E402
 from granpile_run import Run, RunFolderError  # noqa: E402
 
 
@@ -20,9 +22,11 @@ def main(argv):
     parser.add_argument("--field", choices=sorted(figures.FIELDS),
                         help="also draw a stress map coloured by this field")
     parser.add_argument("--out", help="folder for the figures (default: the run folder)")
+    parser.add_argument("--reference", help="ensembles: a run folder whose row profile to compare")
     args = parser.parse_args(argv)
+    ensemble = os.path.isfile(os.path.join(args.run_dir, "ensemble_summary.json"))
     try:
-        written = draw(args)
+        written = plot_ensemble.draw(args) if ensemble else draw(args)
     except RunFolderError as e:
         print(f"granpile plot: error: {e}", file=sys.stderr)
         return 2

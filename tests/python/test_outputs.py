@@ -196,5 +196,38 @@ class SmallRuns(unittest.TestCase):
         self.assertEqual(result.stderr.count("\n"), 1, result.stderr)
 
 
+class Ensembles(unittest.TestCase):
+    """An ensemble folder: its figures, and the contrast C against a brute-force recomputation."""
+
+    def test_plot_draws_the_ensemble_and_its_realisations(self):
+        tmp = tempfile.mkdtemp(prefix="granpile_ens_")
+        self.addCleanup(shutil.rmtree, tmp)
+        scenario = os.path.join(tmp, "grown.toml")
+        with open(scenario, "w", encoding="utf-8") as f:
+            f.write('[pile]\nL = 20\n[disorder]\nsize = 0.03\n[relax]\nmethod = "fire"\n')
+        ens = os.path.join(tmp, "ens")
+        result = granpile("ensemble", scenario, "--realisations", "5", "--out", ens)
+        self.assertEqual(result.returncode, 0, result.stderr)
+        mono = os.path.join(tmp, "mono")
+        result = granpile("run", scenario, "--set", "disorder.size=0", "--out", mono)
+        self.assertEqual(result.returncode, 0, result.stderr)
+        result = granpile("plot", ens, "--reference", mono)
+        self.assertEqual(result.returncode, 0, result.stderr)
+        SmallRuns.assertPicture(self, os.path.join(ens, "ensemble_row1.png"), 8, 4.5)
+        SmallRuns.assertPicture(self, os.path.join(ens, "ensemble_realisations_row1.png"), 8, 4.5)
+
+        sys.path.insert(0, SCRIPT_DIR)
+        from granpile_ensemble import Ensemble
+        contrast, error = Ensemble(ens).centre_contrast(1)
+        rows = [read_csv(os.path.join(ens, f"realisation-{s}", "rows.csv")) for s in range(1, 6)]
+        row1 = [r["row"] == 1 for r in rows]
+        x = rows[0]["X"][row1[0]]
+        mean = np.mean([r["Szz"][m] for r, m in zip(rows, row1)], axis=0)
+        centre = np.abs(x - 0.5) < 0.05
+        flank = (np.abs(x - 0.5) >= 0.1) & (np.abs(x - 0.5) < 0.2)
+        self.assertAlmostEqual(contrast, mean[centre].mean() / mean[flank].mean(), places=12)
+        self.assertGreater(error, 0.0)
+
+
 if __name__ == "__main__":
     unittest.main()
