@@ -154,6 +154,85 @@ def draw_stress_field(fig, ax, run, field):
     ax.set_ylabel("z / d0")
 
 
+def _has_grain_above(run):
+    """Whether each grain has a grain of the next layer within 0.75 d0 in x (a lattice site
+    above it; the surface grains of the flanks have none)."""
+    p = run.particles
+    layer = p["layer"].astype(int)
+    above = np.zeros(len(layer), dtype=bool)
+    for m in np.unique(layer):
+        upper = np.sort(p["x"][layer == m + 1])
+        mine = np.flatnonzero(layer == m)
+        if not len(upper):
+            continue
+        lo = np.searchsorted(upper, p["x"][mine] - 0.75 * run.diameter)
+        hi = np.searchsorted(upper, p["x"][mine] + 0.75 * run.diameter)
+        above[mine] = hi > lo
+    return above
+
+
+def unsupported_from_above(run):
+    """Mobile grains with grains above them that touch none of them: where the load passes them
+    by (Luding's arches in disordered piles)."""
+    p, c = run.particles, run.contacts
+    layer = p["layer"].astype(int)
+    i, j = c["i"].astype(int), c["j"].astype(int)
+    touched = np.zeros(len(layer), dtype=bool)
+    touched[i[layer[j] == layer[i] + 1]] = True
+    touched[j[layer[i] == layer[j] + 1]] = True
+    return np.flatnonzero((p["fixed"] == 0) & _has_grain_above(run) & ~touched)
+
+
+def draw_arches(ax, run):
+    """Marks the grains that carry nothing from above on a contact network (units of d0)."""
+    d0 = run.diameter
+    k = unsupported_from_above(run)
+    p = run.particles
+    ax.scatter(p["x"][k] / d0, p["z"][k] / d0, s=12, color="tab:red", zorder=3,
+               label=f"{len(k)} grains touching none of the grains above them")
+    ax.legend(loc="upper right", fontsize=8)
+
+
+def matched_to(run, reference):
+    """For each grain of `run`, the grain of `reference` in the same layer nearest in x (-1 for
+    none within half a diameter): the same lattice site, where vacancies shift the indices."""
+    p, q = run.particles, reference.particles
+    match = np.full(len(p["x"]), -1)
+    for m in np.unique(p["layer"]):
+        mine = np.flatnonzero(p["layer"] == m)
+        theirs = np.flatnonzero(q["layer"] == m)
+        if not len(theirs):
+            continue
+        order = theirs[np.argsort(q["x"][theirs])]
+        at = np.clip(np.searchsorted(q["x"][order], p["x"][mine]), 1, len(order) - 1)
+        left, right = order[at - 1], order[at]
+        nearest = np.where(np.abs(q["x"][left] - p["x"][mine]) <= np.abs(q["x"][right] - p["x"][mine]),
+                           left, right) if len(order) > 1 else np.full(len(mine), order[0])
+        close = np.abs(q["x"][nearest] - p["x"][mine]) < 0.5 * run.diameter
+        match[mine[close]] = nearest[close]
+    return match
+
+
+def draw_delta_field(fig, ax, run, reference):
+    """Each grain coloured by its S_zz minus that of the same site in `reference` (a vacancy's
+    shadow against the intact pile), on a scale symmetric about 0."""
+    match = matched_to(run, reference)
+    keep = match >= 0
+    delta = np.zeros(len(match))
+    delta[keep] = run.particles["Szz"][keep] - reference.particles["Szz"][match[keep]]
+    limit = np.abs(delta).max() or 1.0
+    collection = PatchCollection(grain_patches(run, range(len(match))), cmap="RdBu_r",
+                                 edgecolor="none")
+    collection.set_array(delta)
+    collection.set_clim(-limit, limit)
+    ax.add_collection(collection)
+    fig.colorbar(collection, ax=ax, label="ΔS_zz", shrink=0.8)
+    ax.set_aspect("equal")
+    ax.autoscale_view()
+    ax.set_xlabel("x / d0")
+    ax.set_ylabel("z / d0")
+
+
 def save(fig, stem, formats=("png",)):
     """Writes the figure as stem.<format> for each format; returns the paths."""
     paths = []

@@ -47,4 +47,13 @@ def draw(args):
     ax.set_title(f"row {m}: single realisations fluctuate about the mean")
     ax.legend()
     written += figures.save(fig, os.path.join(out, f"ensemble_realisations_row{m}"))
+
+    first = os.path.join(args.run_dir, f"realisation-{ens.seeds[0]}")
+    if os.path.isfile(os.path.join(first, "contacts.csv")):  # kept with --keep-all
+        run = Run(first)
+        fig, ax = plt.subplots(figsize=(10, 5), layout="constrained")
+        figures.draw_contact_network(ax, run)
+        figures.draw_arches(ax, run)
+        ax.set_title(f"seed {ens.seeds[0]}: force chains and the grains carrying nothing from above")
+        written += figures.save(fig, os.path.join(out, "ensemble_network"))
     return written

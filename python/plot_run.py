@@ -22,7 +22,8 @@ def main(argv):
     parser.add_argument("--field", choices=sorted(figures.FIELDS),
                         help="also draw a stress map coloured by this field")
     parser.add_argument("--out", help="folder for the figures (default: the run folder)")
-    parser.add_argument("--reference", help="ensembles: a run folder whose row profile to compare")
+    parser.add_argument("--reference", help="a run folder to compare with: its S_zz subtracted "
+                        "grain by grain (ensembles: its row profile drawn beside theirs)")
     args = parser.parse_args(argv)
     ensemble = os.path.isfile(os.path.join(args.run_dir, "ensemble_summary.json"))
     try:
@@ -63,6 +64,19 @@ def draw(args):
     fig, axes = plt.subplots(1, 3, figsize=(14, 4.2), layout="constrained")
     figures.draw_principal_axes(*axes, [run], args.row)
     written += figures.save(fig, os.path.join(out, f"row{args.row}_principal_axes"))
+
+    if run.summary.get("disorder"):
+        fig, ax = plt.subplots(figsize=(10, 5), layout="constrained")
+        figures.draw_contact_network(ax, run)
+        figures.draw_arches(ax, run)
+        ax.set_title(f"contact network and the grains carrying nothing from above, {run.label}")
+        written += figures.save(fig, os.path.join(out, "arches"))
+
+    if args.reference:
+        fig, ax = plt.subplots(figsize=(10, 5), layout="constrained")
+        figures.draw_delta_field(fig, ax, run, Run(args.reference))
+        ax.set_title(f"S_zz minus that of {args.reference}")
+        written += figures.save(fig, os.path.join(out, "delta_Szz"))
 
     if args.field:
         fig, ax = plt.subplots(figsize=(10, 5), layout="constrained")

@@ -229,5 +229,37 @@ class Ensembles(unittest.TestCase):
         self.assertGreater(error, 0.0)
 
 
+class Vacancies(unittest.TestCase):
+    """A holed pile against the intact one: grains matched site by site, the shadow map, and
+    the grains that carry nothing from above (none on the intact lattice)."""
+
+    def test_vacancy_shadow_and_unsupported_grains(self):
+        tmp = tempfile.mkdtemp(prefix="granpile_vac_")
+        self.addCleanup(shutil.rmtree, tmp)
+        scenario = os.path.join(tmp, "pile.toml")
+        with open(scenario, "w", encoding="utf-8") as f:
+            f.write('[pile]\nL = 20\n[relax]\nmethod = "fire"\n')
+        intact, holed = os.path.join(tmp, "intact"), os.path.join(tmp, "holed")
+        self.assertEqual(granpile("run", scenario, "--out", intact).returncode, 0)
+        result = granpile("run", scenario, "--set", "pile.vacancies=[[3, 4]]", "--out", holed)
+        self.assertEqual(result.returncode, 0, result.stderr)
+        result = granpile("plot", holed, "--reference", intact)
+        self.assertEqual(result.returncode, 0, result.stderr)
+        SmallRuns.assertPicture(self, os.path.join(holed, "delta_Szz.png"), 10, 5)
+        SmallRuns.assertPicture(self, os.path.join(holed, "arches.png"), 10, 5)
+
+        sys.path.insert(0, SCRIPT_DIR)
+        import granpile_figures as figures
+        from granpile_run import Run
+        a, b = Run(intact), Run(holed)
+        self.assertEqual(len(figures.unsupported_from_above(a)), 0)
+        match = figures.matched_to(b, a)
+        self.assertTrue(np.all(match >= 0))
+        self.assertEqual(len(set(match)), len(match))
+        missing = sorted(set(range(len(a.particles["x"]))) - set(match))
+        self.assertEqual(len(missing), 1)
+        self.assertEqual(int(a.particles["layer"][missing[0]]), 3)
+
+
 if __name__ == "__main__":
     unittest.main()
