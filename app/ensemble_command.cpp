@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -15,6 +16,8 @@
 #include "granpile/core/errors.hpp"
 #include "granpile/io/atomic_file.hpp"
 #include "granpile/io/csv_tables.hpp"
+#include "granpile/io/input_file.hpp"
+#include "granpile/io/rows_csv_reader.hpp"
 #include "granpile/scenario/run_scenario.hpp"
 #include "granpile/scenario/scenario_parser.hpp"
 #include "granpile/scenario/scenario_schema.hpp"
@@ -72,8 +75,8 @@ int statusOf(const std::vector<Realisation>& runs) {
   return status;
 }
 
-nlohmann::json ensembleSummary(const EnsembleOptions& o, const std::vector<Realisation>& runs,
-                               const ScenarioSpec& spec, double seconds) {
+nlohmann::json ensembleSummary(const std::vector<Realisation>& runs, nlohmann::json scenario,
+                               double seconds) {
   nlohmann::json failed = nlohmann::json::array();
   nlohmann::json seeds = nlohmann::json::array();
   long converged = 0;
@@ -86,18 +89,105 @@ nlohmann::json ensembleSummary(const EnsembleOptions& o, const std::vector<Reali
     }
   }
   return {{"version", GRANPILE_VERSION},
-          {"realisations_asked", o.realisations},
+          {"realisations_asked", runs.size()},
           {"converged", converged},
           {"failed", failed},
           {"seeds", seeds},
           {"wall_seconds", seconds},
           {"threads", omp_get_max_threads()},
-          {"scenario", scenarioJson(spec)}};
+          {"scenario", std::move(scenario)}};
+}
+
+// ensemble_rows.csv and ensemble_summary.json into the folder, which is then committed.
+void writeEnsemble(OutputFolder& folder, const EnsembleProfile& profile,
+                   const std::vector<Realisation>& runs, nlohmann::json scenario, double seconds) {
+  writeFileAtomically(folder.staging() / "ensemble_rows.csv", [&](std::ostream& stream) {
+    TextStream out(stream);
+    writeEnsembleRowsCsv(out, profile);
+  });
+  writeFileAtomically(folder.staging() / "ensemble_summary.json",
+                      ensembleSummary(runs, std::move(scenario), seconds).dump(2) + "\n");
+  folder.commit();
+  fmt::print(stderr, "granpile: {} of {} realisations static; wrote {}/ensemble_rows.csv\n",
+             profile.realisations(), runs.size(), folder.path().string());
+}
+
+// A run folder's summary.json, and its scenario without what differs between realisations.
+struct Member {
+  fs::path dir;
+  nlohmann::json summary;
+  long seed = 0;
+  nlohmann::json scenario;
+};
+
+Member readMember(const fs::path& dir) {
+  Member m{dir, {}, 0, {}};
+  const fs::path file = dir / "summary.json";
+  try {
+    m.summary = nlohmann::json::parse(readInputFile(file, "summary.json"));
+    m.seed = m.summary.at("scenario").at("disorder").at("seed").get<long>();
+    m.scenario = m.summary.at("scenario");
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(
+        fmt::format("--merge {}: not a granpile run's summary ({})", file.string(), e.what()));
+  }
+  m.scenario.erase("source");
+  m.scenario["disorder"].erase("seed");
+  return m;
+}
+
+// Combines single runs of one scenario, in seed order, as `granpile ensemble` would have.
+int mergeRuns(const EnsembleOptions& o) {
+  std::vector<Member> members;
+  for (const std::string& dir : o.merge) members.push_back(readMember(dir));
+  std::sort(members.begin(), members.end(),
+            [](const Member& a, const Member& b) { return a.seed < b.seed; });
+  for (std::size_t k = 1; k < members.size(); ++k) {
+    if (members[k].seed == members[k - 1].seed) {
+      throw InputError(fmt::format("--merge {} and {}: the same disorder.seed {}",
+                                   members[k - 1].dir.string(), members[k].dir.string(),
+                                   members[k].seed));
+    }
+    if (members[k].scenario != members[0].scenario) {
+      throw InputError(
+          fmt::format("--merge {}: its scenario differs from that of {} in more than disorder.seed",
+                      members[k].dir.string(), members[0].dir.string()));
+    }
+  }
+  std::vector<fs::path> inputs(o.merge.begin(), o.merge.end());
+  OutputFolder folder(o.out, o.force, inputs);
+  EnsembleProfile profile;
+  std::vector<Realisation> runs;
+  for (const Member& m : members) {
+    Realisation r;
+    r.seed = m.seed;
+    if (m.summary.value("converged", false)) {
+      const RowsTable rows = readRowsCsv(m.dir / "rows.csv");
+      profile.add(rows.layer, rows.X, rows.values);
+      r.ending = RelaxEnding::Static;
+    } else {
+      r.reason = m.summary.value("aborted", nlohmann::json("not static")).dump();
+    }
+    runs.push_back(std::move(r));
+  }
+  nlohmann::json scenario = members.front().summary["scenario"];
+  scenario["disorder"]["seed"] = nullptr;  // the realisations' seeds are listed apart
+  writeEnsemble(folder, profile, runs, scenario, 0.0);
+  return statusOf(runs);
 }
 
 }  // namespace
 
 int ensembleCommand(const EnsembleOptions& o) {
+  if (!o.merge.empty()) {
+    if (!o.scenario.empty() || o.realisations > 0) {
+      throw InputError("--merge combines finished runs: give no SCENARIO and no --realisations");
+    }
+    return mergeRuns(o);
+  }
+  if (o.scenario.empty() || o.realisations < 1) {
+    throw InputError("give a SCENARIO and --realisations N, or --merge RUN_DIR...");
+  }
   if (o.threads > 0) omp_set_num_threads(o.threads);
   // The first realisation's plan checks the scenario before anything is written.
   const ScenarioSpec first = withSeed(o, o.seed);
@@ -129,16 +219,9 @@ int ensembleCommand(const EnsembleOptions& o) {
   }
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  writeFileAtomically(folder.staging() / "ensemble_rows.csv", [&](std::ostream& stream) {
-    TextStream out(stream);
-    writeEnsembleRowsCsv(out, profile);
-  });
-  writeFileAtomically(folder.staging() / "ensemble_summary.json",
-                      ensembleSummary(o, runs, first, seconds).dump(2) + "\n");
-  folder.commit();
-  fmt::print(stderr,
-             "granpile: {} of {} realisations static ({:.1f} s); wrote {}/ensemble_rows.csv\n",
-             profile.realisations(), o.realisations, seconds, folder.path().string());
+  nlohmann::json scenario = scenarioJson(first);
+  scenario["disorder"]["seed"] = nullptr;  // the realisations' seeds are listed apart
+  writeEnsemble(folder, profile, runs, scenario, seconds);
   return statusOf(runs);
 }
 

@@ -17,9 +17,13 @@ struct EnsembleOptions {
   bool keepAll = false;  ///< each realisation's full outputs, not only rows.csv and summary.json
   int threads = 0;       ///< 0: OpenMP's default
   bool force = false;    ///< replace an earlier ensemble in the output folder
+  /// Instead of running: run folders of single realisations (`granpile run --set
+  /// disorder.seed=k`) to combine.
+  std::vector<std::string> merge;
 };
 
-/// Runs the ensemble into `o.out`; returns the exit status (the worst of its realisations').
+/// Runs the ensemble (or merges `o.merge`) into `o.out`; returns the exit status (the worst of
+/// its realisations').
 int ensembleCommand(const EnsembleOptions& o);
 
 }  // namespace granpile

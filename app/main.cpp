@@ -99,10 +99,12 @@ CLI::App* addRunCommand(CLI::App& app, RunOptions& options) {
 CLI::App* addEnsembleCommand(CLI::App& app, EnsembleOptions& options) {
   CLI::App* ensemble = app.add_subcommand(
       "ensemble", "run realisations of a disordered pile (seeds S, S+1, ...) and average them");
-  ensemble->add_option("SCENARIO", options.scenario, "scenario file (TOML)")->required();
+  ensemble->add_option("SCENARIO", options.scenario, "scenario file (TOML)");
   ensemble->add_option("--realisations", options.realisations, "how many realisations")
-      ->required()
       ->check(CLI::Range(1L, 1000000L));
+  ensemble->add_option("--merge", options.merge,
+                       "instead of running: combine these run folders of single realisations "
+                       "(granpile run --set disorder.seed=k)");
   ensemble->add_option("--out", options.out, "output folder")->required();
   ensemble->add_option("--seed", options.seed, "the first realisation's disorder.seed")
       ->capture_default_str()

@@ -36,6 +36,7 @@ add_library(granpile_core STATIC
   granpile/analysis/pile_analysis.cpp
   granpile/io/atomic_file.cpp
   granpile/io/input_file.cpp
+  granpile/io/rows_csv_reader.cpp
   granpile/io/csv_tables.cpp
   granpile/io/vtk_files.cpp
   granpile/io/checkpoint.cpp

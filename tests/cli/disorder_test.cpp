@@ -154,6 +154,41 @@ TEST_F(Disorder, AnEnsembleIsItsRealisationsAveraged) {
             0);
   EXPECT_TRUE(readFile(dir_ / "alone/rows.csv") == readFile(dir_ / "1/realisation-13/rows.csv"));
 
+  // A job array's single runs merged, in any order, give the same ensemble; a run of another
+  // scenario or a seed given twice is refused.
+  std::string singles;
+  for (const int seed : {13, 11, 14, 12}) {
+    const fs::path dir = dir_ / fmt::format("single{}", seed);
+    ASSERT_EQ(granpile(fmt::format("run {} --set disorder.seed={} --out {}", scenario.string(),
+                                   seed, dir.string()))
+                  .status,
+              0);
+    singles += " " + dir.string();
+  }
+  const Invocation merged =
+      granpile("ensemble --merge" + singles + " --out " + (dir_ / "merged").string());
+  ASSERT_EQ(merged.status, 0) << merged.stderrText;
+  EXPECT_TRUE(readFile(dir_ / "merged/ensemble_rows.csv") ==
+              readFile(dir_ / "1/ensemble_rows.csv"));
+  EXPECT_EQ(nlohmann::json::parse(readFile(dir_ / "merged/ensemble_summary.json"))["seeds"],
+            summary["seeds"]);
+  const Invocation twice =
+      granpile("ensemble --merge" + singles + " " + (dir_ / "single11").string() + " --out " +
+               (dir_ / "m2").string());
+  EXPECT_EQ(twice.status, 2);
+  EXPECT_THAT(twice.stderrText, testing::HasSubstr("the same disorder.seed 11"));
+  ASSERT_EQ(granpile("run " + scenario.string() + " --set pile.L=21 --set disorder.seed=99 --out " +
+                     (dir_ / "bigger").string())
+                .status,
+            0);
+  const Invocation other =
+      granpile("ensemble --merge" + singles + " " + (dir_ / "bigger").string() + " --out " +
+               (dir_ / "m3").string());
+  EXPECT_EQ(other.status, 2);
+  EXPECT_THAT(other.stderrText, testing::HasSubstr("differs from that of"));
+  EXPECT_FALSE(fs::exists(dir_ / "m2"));
+  EXPECT_FALSE(fs::exists(dir_ / "m3"));
+
   std::vector<std::vector<double>> szz;
   for (int seed = 11; seed <= 14; ++seed) {
     szz.push_back(column(readFile(dir_ / fmt::format("1/realisation-{}/rows.csv", seed)), "Szz"));

@@ -6,30 +6,39 @@
 
 namespace granpile {
 
-void EnsembleProfile::add(const ParticleStore& p, const PileAnalysis& a) {
+void EnsembleProfile::add(std::span<const std::int32_t> layers, std::span<const double> X,
+                          std::span<const EnsembleValues> values) {
+  const std::size_t grains = layers.size();
   if (count_ == 0) {
-    layer_.assign(p.layer.begin(), p.layer.end());
-    meanX_.assign(p.size(), 0.0);
-    mean_.assign(p.size(), {});
-    squares_.assign(p.size(), {});
+    layer_.assign(layers.begin(), layers.end());
+    meanX_.assign(grains, 0.0);
+    mean_.assign(grains, {});
+    squares_.assign(grains, {});
   }
-  if (p.size() != layer_.size() || !std::equal(layer_.begin(), layer_.end(), p.layer.begin())) {
+  if (grains != layer_.size() || X.size() != grains || values.size() != grains ||
+      !std::equal(layer_.begin(), layer_.end(), layers.begin())) {
     throw std::invalid_argument("a realisation with other grains than the ensemble's");
   }
   ++count_;
   const auto n = static_cast<double>(count_);
+  for (std::size_t i = 0; i < grains; ++i) {
+    meanX_[i] += (X[i] - meanX_[i]) / n;
+    for (std::size_t k = 0; k < values[i].size(); ++k) {
+      const double before = mean_[i][k];
+      mean_[i][k] += (values[i][k] - before) / n;
+      squares_[i][k] += (values[i][k] - before) * (values[i][k] - mean_[i][k]);
+    }
+  }
+}
+
+void EnsembleProfile::add(const ParticleStore& p, const PileAnalysis& a) {
+  std::vector<EnsembleValues> values(p.size());
   for (std::size_t i = 0; i < p.size(); ++i) {
     const Stress2& s = a.stress[i];
     const PrincipalStress& q = a.principal[i];
-    const std::array<double, kEnsembleQuantities.size()> value = {s.xx,  s.zz,  s.xz,    s.zx,
-                                                                  q.max, q.min, q.phiDeg};
-    meanX_[i] += (a.X[i] - meanX_[i]) / n;
-    for (std::size_t k = 0; k < value.size(); ++k) {
-      const double before = mean_[i][k];
-      mean_[i][k] += (value[k] - before) / n;
-      squares_[i][k] += (value[k] - before) * (value[k] - mean_[i][k]);
-    }
+    values[i] = {s.xx, s.zz, s.xz, s.zx, q.max, q.min, q.phiDeg};
   }
+  add(p.layer, a.X, values);
 }
 
 EnsembleStat EnsembleProfile::stat(std::size_t i, std::size_t q) const {

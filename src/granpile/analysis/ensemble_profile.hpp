@@ -5,6 +5,8 @@
 /// how they were spread over threads or processes.
 
 #include <array>
+#include <cstdint>
+#include <span>
 #include <vector>
 
 #include "granpile/analysis/pile_analysis.hpp"
@@ -23,10 +25,16 @@ struct EnsembleStat {
   double se = 0.0;
 };
 
+/// One grain's values in one realisation, in kEnsembleQuantities' order.
+using EnsembleValues = std::array<double, kEnsembleQuantities.size()>;
+
 class EnsembleProfile {
  public:
-  /// Adds one realisation's relaxed pile; every realisation must have the same grains in the
-  /// same layers (throws std::invalid_argument otherwise).
+  /// Adds one realisation: each grain's layer, X and values. Every realisation must have the
+  /// same grains in the same layers (throws std::invalid_argument otherwise).
+  void add(std::span<const std::int32_t> layers, std::span<const double> X,
+           std::span<const EnsembleValues> values);
+  /// Adds one realisation's relaxed pile.
   void add(const ParticleStore& particles, const PileAnalysis& analysis);
 
   long realisations() const { return count_; }  ///< added so far
@@ -41,7 +49,7 @@ class EnsembleProfile {
   std::vector<int> layer_;
   std::vector<double> meanX_;
   // Welford's running mean and sum of squared deviations, per grain and quantity.
-  std::vector<std::array<double, kEnsembleQuantities.size()>> mean_, squares_;
+  std::vector<EnsembleValues> mean_, squares_;
 };
 
 }  // namespace granpile
