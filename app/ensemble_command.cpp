@@ -112,7 +112,9 @@ void writeEnsemble(OutputFolder& folder, const EnsembleProfile& profile,
              profile.realisations(), runs.size(), folder.path().string());
 }
 
-// A run folder's summary.json, and its scenario without what differs between realisations.
+// A run folder's summary.json, and its scenario without what may differ between realisations:
+// the seed, and the step limit (a realisation continued with a higher one ends where it would
+// have).
 struct Member {
   fs::path dir;
   nlohmann::json summary;
@@ -133,6 +135,7 @@ Member readMember(const fs::path& dir) {
   }
   m.scenario.erase("source");
   m.scenario["disorder"].erase("seed");
+  m.scenario["relax"].erase("max_steps");
   return m;
 }
 
@@ -166,7 +169,8 @@ int mergeRuns(const EnsembleOptions& o) {
       profile.add(rows.layer, rows.X, rows.values);
       r.ending = RelaxEnding::Static;
     } else {
-      r.reason = m.summary.value("aborted", nlohmann::json("not static")).dump();
+      const nlohmann::json aborted = m.summary.value("aborted", nlohmann::json());
+      r.reason = aborted.is_string() ? aborted.get<std::string>() : "not static (step limit)";
     }
     runs.push_back(std::move(r));
   }

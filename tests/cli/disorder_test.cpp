@@ -188,6 +188,20 @@ TEST_F(Disorder, AnEnsembleIsItsRealisationsAveraged) {
   EXPECT_THAT(other.stderrText, testing::HasSubstr("differs from that of"));
   EXPECT_FALSE(fs::exists(dir_ / "m2"));
   EXPECT_FALSE(fs::exists(dir_ / "m3"));
+  // A run that did not end static is listed as failed, and the merge says so (exit 4).
+  ASSERT_EQ(granpile("run " + scenario.string() +
+                     " --set disorder.seed=15 --set relax.max_steps=100 --out " +
+                     (dir_ / "short").string())
+                .status,
+            3);
+  const Invocation partial =
+      granpile("ensemble --merge" + singles + " " + (dir_ / "short").string() + " --out " +
+               (dir_ / "m4").string());
+  EXPECT_EQ(partial.status, 4);
+  const auto failed = nlohmann::json::parse(readFile(dir_ / "m4/ensemble_summary.json"))["failed"];
+  EXPECT_EQ(failed,
+            nlohmann::json::parse(R"j([{"seed": 15, "reason": "not static (step limit)"}])j"));
+  EXPECT_TRUE(readFile(dir_ / "m4/ensemble_rows.csv") == readFile(dir_ / "1/ensemble_rows.csv"));
 
   std::vector<std::vector<double>> szz;
   for (int seed = 11; seed <= 14; ++seed) {
