@@ -196,15 +196,22 @@ class SmallRuns(unittest.TestCase):
         self.assertEqual(result.stderr.count("\n"), 1, result.stderr)
 
 
+def scratch_scenario(test, text):
+    """A temporary folder, removed after `test`, holding pile.toml with `text`."""
+    tmp = tempfile.mkdtemp(prefix="granpile_py_")
+    test.addCleanup(shutil.rmtree, tmp)
+    scenario = os.path.join(tmp, "pile.toml")
+    with open(scenario, "w", encoding="utf-8") as f:
+        f.write(text)
+    return tmp, scenario
+
+
 class Ensembles(unittest.TestCase):
     """An ensemble folder: its figures, and the contrast C against a brute-force recomputation."""
 
     def test_plot_draws_the_ensemble_and_its_realisations(self):
-        tmp = tempfile.mkdtemp(prefix="granpile_ens_")
-        self.addCleanup(shutil.rmtree, tmp)
-        scenario = os.path.join(tmp, "grown.toml")
-        with open(scenario, "w", encoding="utf-8") as f:
-            f.write('[pile]\nL = 20\n[disorder]\nsize = 0.03\n[relax]\nmethod = "fire"\n')
+        tmp, scenario = scratch_scenario(
+            self, '[pile]\nL = 20\n[disorder]\nsize = 0.03\n[relax]\nmethod = "fire"\n')
         ens = os.path.join(tmp, "ens")
         result = granpile("ensemble", scenario, "--realisations", "5", "--out", ens)
         self.assertEqual(result.returncode, 0, result.stderr)
@@ -234,11 +241,7 @@ class Vacancies(unittest.TestCase):
     the grains that carry nothing from above (none on the intact lattice)."""
 
     def test_vacancy_shadow_and_unsupported_grains(self):
-        tmp = tempfile.mkdtemp(prefix="granpile_vac_")
-        self.addCleanup(shutil.rmtree, tmp)
-        scenario = os.path.join(tmp, "pile.toml")
-        with open(scenario, "w", encoding="utf-8") as f:
-            f.write('[pile]\nL = 20\n[relax]\nmethod = "fire"\n')
+        tmp, scenario = scratch_scenario(self, '[pile]\nL = 20\n[relax]\nmethod = "fire"\n')
         intact, holed = os.path.join(tmp, "intact"), os.path.join(tmp, "holed")
         self.assertEqual(granpile("run", scenario, "--out", intact).returncode, 0)
         result = granpile("run", scenario, "--set", "pile.vacancies=[[3, 4]]", "--out", holed)

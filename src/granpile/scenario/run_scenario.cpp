@@ -118,9 +118,9 @@ nlohmann::json newtonJson(const NewtonReport& r, const RunOutcome& o) {
           {"residuals", r.residuals}};
 }
 
-// The disorder of the pile, null for a monodisperse lattice without vacancies. Its sizes'
-// misfit (the spread of the diameters, r d0, or |ratio - 1| d0) over the overlap gravity makes
-// at the bottom (the design overlap) says whether sizes or weight decide the contacts.
+// The disorder of the pile, null for a monodisperse lattice without vacancies. The misfit of its
+// sizes (the spread of the diameters, r d0, or |ratio - 1| d0) over the overlap gravity makes at
+// the bottom (the design overlap) says whether sizes or weight decide the contacts.
 nlohmann::json disorderJson(const RunOutcome& o) {
   const ScenarioSpec& spec = o.plan.spec;
   const DisorderSection& d = spec.disorder;
