@@ -284,7 +284,7 @@ TEST_F(Restart, BadCheckpointsAreRefused) {
   std::string flipped = good;
   flipped[good.size() / 2] ^= 0x10;
   std::string version = good;
-  version[8] = 7;
+  version[8] = 99;
   const struct {
     const char* what;
     std::string bytes;
@@ -292,7 +292,7 @@ TEST_F(Restart, BadCheckpointsAreRefused) {
   } cases[] = {
       {"corrupt", flipped, "checksum mismatch"},
       {"truncated", good.substr(0, good.size() - 17), "truncated checkpoint"},
-      {"version", version, "checkpoint format version 7"},
+      {"version", version, "checkpoint format version 99"},
       {"not a checkpoint", "[pile]\nL = 10\n", "not a granpile checkpoint"},
       {"empty", "", "not a granpile checkpoint"},
   };

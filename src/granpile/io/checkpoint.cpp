@@ -102,6 +102,7 @@ void putMethod(Writer& w, const MdState& md) {
   for (const auto& r : md.spin) w.put(r);
   w.put<std::int64_t>(md.keRisingChecks);
   w.put(md.previousKineticEnergy);
+  w.put(md.previousTotalEnergy);
   w.put(md.progress);
   const DampingState& d = md.damping;
   w.put(d.gamma);
@@ -140,7 +141,8 @@ MdState getMd(Reader& r) {
   for (auto& a : md.spin) a = r.getVector<double>();
   md.keRisingChecks = r.get<std::int64_t>();
   md.previousKineticEnergy = r.get<double>();
-  md.progress = r.get<ResidualProgress>();
+  md.previousTotalEnergy = r.get<double>();
+  md.progress = r.get<StepProgress>();
   DampingState& d = md.damping;
   d.gamma = r.get<double>();
   d.measuredAt = r.get<std::int64_t>();
@@ -157,7 +159,7 @@ FireState getFire(Reader& r) {
   fire.angle = r.getVector<double>();
   fire.angularVelocity = r.getVector<double>();
   fire.parameters = r.get<FireParameters>();
-  fire.progress = r.get<ResidualProgress>();
+  fire.progress = r.get<StepProgress>();
   return fire;
 }
 

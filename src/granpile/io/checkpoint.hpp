@@ -18,7 +18,7 @@
 namespace granpile {
 
 /// The checkpoint format this granpile reads and writes.
-inline constexpr std::uint32_t kCheckpointVersion = 6;  // 6: FIRE's progress, stages
+inline constexpr std::uint32_t kCheckpointVersion = 7;  // 7: progress by energy too
 
 /// What a checkpoint holds.
 struct Checkpoint {

@@ -89,10 +89,13 @@ std::string MdRelaxer::review(StateCheck& c) {
   std::string reason = system_.abortReason(c, settings_.abortOverlap);
   if (!reason.empty()) return reason;
   // A pile already calm by the stop criterion may creep, its kinetic energy rising for tens of
-  // thousands of steps at E_kin/E_pot ~ 1e-17: only a rise above that criterion counts.
+  // thousands of steps at E_kin/E_pot ~ 1e-17: only a rise above that criterion counts. A grain
+  // that falls (off a perch, into a hole) gains kinetic energy as the pile loses potential
+  // energy: only a rise of the total, which damping and dashpots can only lower, is unstable.
+  const double total = c.kineticEnergy + c.potentialEnergy;
   if (c.rampDone && c.step > settings_.checkEvery) {
-    const bool rising =
-        c.kineticEnergy > previousKineticEnergy_ && c.keOverPe >= settings_.md.keOverPe;
+    const bool rising = c.kineticEnergy > previousKineticEnergy_ && total > previousTotalEnergy_ &&
+                        c.keOverPe >= settings_.md.keOverPe;
     keRisingChecks_ = rising ? keRisingChecks_ + 1 : 0;
     if (keRisingChecks_ >= settings_.md.abortKeRisingChecks) {
       return fmt::format(
@@ -102,6 +105,7 @@ std::string MdRelaxer::review(StateCheck& c) {
     }
   }
   previousKineticEnergy_ = c.kineticEnergy;
+  previousTotalEnergy_ = total;
   return stagnation(c);
 }
 
@@ -151,8 +155,8 @@ void MdRelaxer::adaptDamping() {
 }
 
 RelaxState MdRelaxer::state() const {
-  MdState md{gear_.scaledDerivatives(), {},        keRisingChecks_,
-             previousKineticEnergy_,    progress_, damping_};
+  MdState md{gear_.scaledDerivatives(), {},        keRisingChecks_, previousKineticEnergy_,
+             previousTotalEnergy_,      progress_, damping_};
   if (system_.rotates) md.spin = spin_.scaledDerivatives();
   return {step_, system_.neighborState(), std::move(md)};
 }
@@ -176,6 +180,7 @@ void MdRelaxer::restore(const RelaxState& s) {
   system_.restoreNeighbors(s.neighbors);
   keRisingChecks_ = md->keRisingChecks;
   previousKineticEnergy_ = md->previousKineticEnergy;
+  previousTotalEnergy_ = md->previousTotalEnergy;
   progress_ = md->progress;
   damping_ = d;
 }

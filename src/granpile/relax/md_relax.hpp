@@ -11,7 +11,8 @@
 ///
 /// Every checkEvery steps the state is checked: the stop criterion, and the signs of a run gone
 /// wrong (non-finite numbers, runaway overlaps, kinetic energy rising after the ramp, a grain
-/// leaving the domain), which end the run with a reason instead of producing nonsense.
+/// leaving the domain, no more progress towards static), which end the run with a reason instead of
+/// producing nonsense.
 
 #include "granpile/integrate/gear5.hpp"
 #include "granpile/relax/relaxer.hpp"
@@ -46,6 +47,7 @@ class MdRelaxer final : public SteppedRelaxer {
   AngularGear5 spin_;
   long keRisingChecks_ = 0;
   double previousKineticEnergy_ = 0.0;
+  double previousTotalEnergy_ = 0.0;
   DampingState damping_;
 };
 

@@ -27,6 +27,36 @@ struct ResidualProgress {
   }
 };
 
+/// The least total energy E_kin + E_pot of a stepping run that fell below the one before it by
+/// more than kEnergyProgress of E_pot, and when: a pile that rearranges (a grain rolling off a
+/// perch, an arch giving way) keeps losing energy while its residual grows, and is getting
+/// closer to static; at its round-off floor the energy stays put to far fewer digits.
+struct EnergyProgress {
+  static constexpr double kEnergyProgress = 1e-12;
+  double least = std::numeric_limits<double>::infinity();
+  long at = 0;
+  /// Notes `energy` at `now` (`scale`: E_pot); returns how long ago it last fell.
+  long since(double energy, double scale, long now) {
+    if (energy < least - kEnergyProgress * scale) {
+      least = energy;
+      at = now;
+    }
+    return now - at;
+  }
+};
+
+/// A stepping run's progress towards static: by its residual and by its energy.
+struct StepProgress {
+  ResidualProgress residual;
+  EnergyProgress energy;
+  /// Notes the check; returns how long ago the run last came closer by either measure.
+  long since(double maxResidual, double totalEnergy, double scale, long now) {
+    const long byResidual = residual.since(maxResidual, now);
+    const long byEnergy = energy.since(totalEnergy, scale, now);
+    return byResidual < byEnergy ? byResidual : byEnergy;
+  }
+};
+
 /// The Verlet list: its pairs, the positions of its last build and its builds so far.
 struct NeighborState {
   std::vector<IndexPair> pairs;
@@ -51,7 +81,8 @@ struct MdState {
   std::array<std::vector<double>, 6> spin;  ///< the angles' (polygons; empty for disks)
   long keRisingChecks = 0;                  ///< consecutive checks with E_kin rising
   double previousKineticEnergy = 0.0;       ///< E_kin at the previous check
-  ResidualProgress progress;                ///< after the ramp, by step
+  double previousTotalEnergy = 0.0;         ///< E_kin + E_pot at the previous check
+  StepProgress progress;                    ///< after the ramp, by step
   DampingState damping;                     ///< the global damping and its last measurement
 };
 
@@ -68,7 +99,7 @@ struct FireState {
   std::vector<Vec2> position, velocity;
   std::vector<double> angle, angularVelocity;  ///< polygons; empty for disks
   FireParameters parameters;
-  ResidualProgress progress;  ///< by step
+  StepProgress progress;  ///< by step
 };
 
 /// Newton: the iterate, at rest.

@@ -37,17 +37,20 @@ RelaxResult SteppedRelaxer::relax(const CheckCallback& onCheck) {
   }
 }
 
-// A pile that has not halved its least residual over abortStagnantChecks checks is not getting
-// closer to static (a dashpot that keeps it ringing, or a target below the method's round-off):
-// the run stops with the reason instead of running to the step limit.
+// A pile that over abortStagnantChecks checks has neither halved its least residual nor lost
+// energy is not getting closer to static (a target below the method's round-off, a motion that
+// no longer dissipates): the run stops with the reason instead of running to the step limit.
 std::string SteppedRelaxer::stagnation(const StateCheck& c) {
   if (!c.rampDone) return {};
-  const long checks = progress_.since(c.maxResidual, c.step) / settings_.checkEvery;
+  const long checks = progress_.since(c.maxResidual, c.kineticEnergy + c.potentialEnergy,
+                                      c.potentialEnergy, c.step) /
+                      settings_.checkEvery;
   if (checks < settings_.abortStagnantChecks) return {};
   return fmt::format(
-      "step {}: the pile is not getting closer to static: the residual has stayed above {:.3g} "
-      "of a weight (relax.residual = {:.3g}) for {} checks (relax.abort_stagnant_checks)",
-      c.step, 0.5 * progress_.least, settings_.residual, checks);
+      "step {}: the pile is not getting closer to static: its energy has stopped falling and its "
+      "residual has stayed above {:.3g} of a weight (relax.residual = {:.3g}) for {} checks "
+      "(relax.abort_stagnant_checks)",
+      c.step, 0.5 * progress_.residual.least, settings_.residual, checks);
 }
 
 }  // namespace granpile

@@ -63,10 +63,11 @@ class SteppedRelaxer : public Relaxer {
   /// Whether the check's motion is calm enough to call the state static.
   virtual bool calm(const StateCheck& check) const = 0;
   /// Why the run must stop because it no longer gets closer to static (empty while it does):
-  /// under full gravity, the least residual has not halved for abortStagnantChecks checks.
+  /// under full gravity, for abortStagnantChecks checks neither has the least residual halved
+  /// nor has the total energy fallen (StepProgress).
   std::string stagnation(const StateCheck& check);
 
-  ResidualProgress progress_;  ///< under full gravity, by step
+  StepProgress progress_;  ///< under full gravity, by step
 };
 
 }  // namespace granpile

@@ -313,12 +313,13 @@ std::vector<ScenarioKey> relaxKeys() {
        field<&S::relax, &RelaxSection::abortOverlap>()},
       {"relax.abort_ke_rising_checks", KeyType::Integer, "-", between(2, 1e9, false),
        "max(50, checks in 2 pi/omega_1)",
-       "abort when E_kin rises at this many consecutive checks after the ramp",
+       "abort when E_kin and E_kin + E_pot rise at this many consecutive checks after the ramp",
        field<&S::relax, &RelaxSection::abortKeRisingChecks>()},
       {"relax.abort_stagnant_checks", KeyType::Integer, "-", between(10, 1e12, false),
        "max(500, checks in 40 pi/omega_1)",
        "\"md\" and \"fire\": abort (exit 4) when the residual has not halved for this many "
-       "checks under full gravity: the pile is not getting closer to static",
+       "checks under full gravity and E_kin + E_pot has not fallen by 1e-12 of E_pot: the pile is "
+       "not getting closer to static",
        field<&S::relax, &RelaxSection::abortStagnantChecks>()},
   };
 }

@@ -55,9 +55,11 @@ TEST(Checkpoint, EachMethodsStateReadsBackAsWritten) {
   for (int k = 0; k < 6; ++k) md.gear[k] = {{0.1 * k, -0.2 * k}, {1e-300, 3.0}};
   md.keRisingChecks = 3;
   md.previousKineticEnergy = 1.25e-9;
-  md.progress = {0.125, 4200};
+  md.previousTotalEnergy = 3.5e-6;
+  md.progress = {{0.125, 4200}, {2.75e-6, 4100}};
   md.damping = {12.5, 400, {{1, 2}, {3, 4}}, {{5, 6}, {7, 8}}, {}, {}};
-  FireState fire{{{1, 2}}, {{-3, 4}}, {0.5}, {-0.25}, {1e-6, 0.2, 15, 2}, {0.0625, 900}};
+  FireState fire{{{1, 2}}, {{-3, 4}},          {0.5},
+                 {-0.25},  {1e-6, 0.2, 15, 2}, {{0.0625, 900}, {-1.5, 800}}};
   NewtonState newton{{{9, 8}, {7, 6}}};
   long checked = 0;
   for (const RelaxState& state :
@@ -78,15 +80,20 @@ TEST(Checkpoint, EachMethodsStateReadsBackAsWritten) {
       EXPECT_EQ(m->gear, md.gear);
       EXPECT_EQ(m->keRisingChecks, 3);
       EXPECT_EQ(m->previousKineticEnergy, 1.25e-9);
-      EXPECT_EQ(m->progress.least, 0.125);
-      EXPECT_EQ(m->progress.at, 4200);
+      EXPECT_EQ(m->previousTotalEnergy, 3.5e-6);
+      EXPECT_EQ(m->progress.residual.least, 0.125);
+      EXPECT_EQ(m->progress.residual.at, 4200);
+      EXPECT_EQ(m->progress.energy.least, 2.75e-6);
+      EXPECT_EQ(m->progress.energy.at, 4100);
       EXPECT_EQ(m->damping.gamma, 12.5);
       EXPECT_EQ(m->damping.force, md.damping.force);
     } else if (const auto* f = std::get_if<FireState>(&back.state.method)) {
       EXPECT_EQ(f->velocity, fire.velocity);
       EXPECT_EQ(f->angularVelocity, fire.angularVelocity);
-      EXPECT_EQ(f->progress.least, fire.progress.least);
-      EXPECT_EQ(f->progress.at, fire.progress.at);
+      EXPECT_EQ(f->progress.residual.least, fire.progress.residual.least);
+      EXPECT_EQ(f->progress.residual.at, fire.progress.residual.at);
+      EXPECT_EQ(f->progress.energy.least, -1.5);
+      EXPECT_EQ(f->progress.energy.at, 800);
       EXPECT_EQ(f->parameters.dt, 1e-6);
       EXPECT_EQ(f->parameters.positiveSteps, 15);
     } else {
