@@ -32,7 +32,8 @@ namespace fs = std::filesystem;
 struct Realisation {
   long seed = 0;
   RelaxEnding ending = RelaxEnding::Aborted;
-  std::string reason;  // why it did not end static
+  std::string reason;                   // why it did not end static
+  std::optional<bool> minimumVerified;  // at a static end, where relax.check_minimum checked it
   ParticleStore particles;
   PileAnalysis analysis;
 };
@@ -55,6 +56,7 @@ Realisation runRealisation(const EnsembleOptions& o, long seed, const fs::path& 
     writeRunOutputs(dir, out, o.keepAll ? RunFiles::All : RunFiles::RowsAndSummary);
     r.ending = out.relax.ending;
     r.reason = out.relax.reason;
+    r.minimumVerified = out.relax.minimumVerified;
     r.particles = std::move(out.particles);
     r.analysis = std::move(out.analysis);
   } catch (const std::exception& e) {
@@ -79,11 +81,14 @@ nlohmann::json ensembleSummary(const std::vector<Realisation>& runs, nlohmann::j
                                double seconds) {
   nlohmann::json failed = nlohmann::json::array();
   nlohmann::json seeds = nlohmann::json::array();
-  long converged = 0;
+  nlohmann::json notMinima = nlohmann::json::array();
+  long converged = 0, minima = 0;
   for (const Realisation& r : runs) {
     seeds.push_back(r.seed);
     if (r.ending == RelaxEnding::Static) {
       ++converged;
+      if (r.minimumVerified == true) ++minima;
+      if (r.minimumVerified == false) notMinima.push_back(r.seed);
     } else {
       failed.push_back({{"seed", r.seed}, {"reason", r.reason}});
     }
@@ -91,6 +96,8 @@ nlohmann::json ensembleSummary(const std::vector<Realisation>& runs, nlohmann::j
   return {{"version", GRANPILE_VERSION},
           {"realisations_asked", runs.size()},
           {"converged", converged},
+          {"minimum_verified", minima},
+          {"not_a_minimum", notMinima},
           {"failed", failed},
           {"seeds", seeds},
           {"wall_seconds", seconds},
@@ -108,8 +115,12 @@ void writeEnsemble(OutputFolder& folder, const EnsembleProfile& profile,
   writeFileAtomically(folder.staging() / "ensemble_summary.json",
                       ensembleSummary(runs, std::move(scenario), seconds).dump(2) + "\n");
   folder.commit();
-  fmt::print(stderr, "granpile: {} of {} realisations static; wrote {}/ensemble_rows.csv\n",
-             profile.realisations(), runs.size(), folder.path().string());
+  const long minima = std::count_if(runs.begin(), runs.end(),
+                                    [](const Realisation& r) { return r.minimumVerified == true; });
+  fmt::print(stderr,
+             "granpile: {} of {} realisations static, {} at a verified minimum; wrote "
+             "{}/ensemble_rows.csv\n",
+             profile.realisations(), runs.size(), minima, folder.path().string());
 }
 
 // A run folder's summary.json, and its scenario without what may differ between realisations:
@@ -168,6 +179,8 @@ int mergeRuns(const EnsembleOptions& o) {
       const RowsTable rows = readRowsCsv(m.dir / "rows.csv");
       profile.add(rows.layer, rows.X, rows.values);
       r.ending = RelaxEnding::Static;
+      const nlohmann::json minimum = m.summary.value("minimum_verified", nlohmann::json());
+      if (minimum.is_boolean()) r.minimumVerified = minimum.get<bool>();
     } else {
       const nlohmann::json aborted = m.summary.value("aborted", nlohmann::json());
       r.reason = aborted.is_string() ? aborted.get<std::string>() : "not static (step limit)";

@@ -116,6 +116,11 @@ int runAndWrite(RunPlan run, OutputFolder& folder, const CheckpointPolicy& polic
       last.step, plan.settings.method == RelaxMethod::Newton ? "Newton iterations" : "steps",
       outcome.wallSeconds, last.keOverPe, last.maxResidual));
   if (!outcome.relax.reason.empty()) progress.phase(outcome.relax.reason);
+  if (outcome.relax.minimumVerified == false) {
+    progress.phase(
+        "the static state is NOT a minimum of the energy: its Hessian is not positive definite "
+        "(a saddle; relax.method = \"newton\" leaves it for a minimum)");
+  }
   if (status != 0) {
     checkpoint(outcome.finalState);
     const fs::path shown =

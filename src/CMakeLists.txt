@@ -9,6 +9,7 @@ add_library(granpile_core STATIC
   granpile/integrate/gear5_stability.cpp
   granpile/relax/pile_system.cpp
   granpile/relax/relaxer.cpp
+  granpile/relax/minimum_check.cpp
   granpile/relax/md_relax.cpp
   granpile/relax/fire_relax.cpp
   granpile/relax/newton_direction.cpp

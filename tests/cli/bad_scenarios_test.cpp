@@ -120,8 +120,6 @@ const std::vector<BadScenario>& badScenarios() {
        "disorder.distribution must be \"uniform\", \"gaussian\" or \"bidisperse\""},
       {"fraction without bidisperse", "[disorder]\nfraction = 0.3\n",
        "disorder.fraction applies to disorder.distribution = \"bidisperse\" only"},
-      {"disordered Newton", "[disorder]\nsize = 0.01\n[relax]\nmethod = \"newton\"\n",
-       "does not yet relax disordered piles"},
       {"vacancy in the fixed row", "[pile]\nL = 20\nvacancies = [[0, 3]]\n",
        "pile.vacancies entry 1 = [0, 3]: row 0 is not a mobile row (1 to 6)"},
       {"vacancy beyond its row", "[pile]\nL = 20\nvacancies = [[2, 1], [2, 14]]\n",

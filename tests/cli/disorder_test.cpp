@@ -1,12 +1,14 @@
 // Disordered piles from the command line: r = 0 is the monodisperse pile bit for bit; grown
-// disorder and vacancies settle (FIRE) with the bottom carrying the actual weight; a "grow" run
-// cut short at one of its stages resumes there, bit for bit.
+// disorder and vacancies settle with the bottom carrying the actual weight, MD, FIRE and Newton
+// at one static minimum; a "grow" run cut short at one of its stages resumes there, bit for bit.
 
 #include <fmt/format.h>
 #include <gmock/gmock.h>
 
+#include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -20,6 +22,27 @@ namespace {
 constexpr const char* kFiles[] = {"particles.csv", "contacts.csv", "rows.csv"};
 constexpr const char* kGrown =
     "[pile]\nL = 20\n[disorder]\nsize = 0.0333333\nseed = 5\n[relax]\nmethod = \"fire\"\n";
+
+// Column `name` of a CSV file's lines, as numbers.
+std::vector<double> column(const std::string& text, const std::string& name) {
+  std::istringstream in(text);
+  std::string line;
+  std::getline(in, line);
+  std::size_t at = 0;
+  for (std::size_t start = 0, k = 0;; ++k) {
+    const std::size_t end = line.find(',', start);
+    if (line.substr(start, end - start) == name) at = k;
+    if (end == std::string::npos) break;
+    start = end + 1;
+  }
+  std::vector<double> values;
+  while (std::getline(in, line)) {
+    std::size_t start = 0;
+    for (std::size_t k = 0; k < at; ++k) start = line.find(',', start) + 1;
+    values.push_back(std::stod(line.substr(start, line.find(',', start) - start)));
+  }
+  return values;
+}
 
 class Disorder : public CliTest {
  protected:
@@ -112,25 +135,57 @@ TEST_F(Disorder, AGrowRunCutShortResumesAtItsStageBitForBit) {
   expectSameFiles("whole", "resumed");
 }
 
-// Column `name` of a CSV file's lines, as numbers.
-std::vector<double> column(const std::string& text, const std::string& name) {
-  std::istringstream in(text);
-  std::string line;
-  std::getline(in, line);
-  std::size_t at = 0;
-  for (std::size_t start = 0, k = 0;; ++k) {
-    const std::size_t end = line.find(',', start);
-    if (line.substr(start, end - start) == name) at = k;
-    if (end == std::string::npos) break;
-    start = end + 1;
+// The closed contacts of a run, as "i,j".
+std::set<std::string> closedPairs(const std::string& contactsCsv) {
+  const std::vector<double> i = column(contactsCsv, "i");
+  const std::vector<double> j = column(contactsCsv, "j");
+  std::set<std::string> pairs;
+  for (std::size_t k = 0; k < i.size(); ++k) pairs.insert(fmt::format("{},{}", i[k], j[k]));
+  return pairs;
+}
+
+// MD, FIRE and Newton find one static state of a grown disordered pile and of a pile whose
+// grains above two holes in row 1 fall in (Newton sets those falling grains' steps apart): the
+// same closed contacts, every stress within 1e-4 of the peak S_zz, each at a verified minimum.
+TEST_F(Disorder, MdFireAndNewtonReachOneStaticMinimum) {
+  const std::string tight = "[relax]\nresidual = 1e-6\n";
+  const struct {
+    const char* name;
+    std::string scenario;
+  } piles[] = {
+      {"grown", "[pile]\nL = 20\n[disorder]\nsize = 0.0333333\nseed = 5\n" + tight},
+      {"holed", "[pile]\nL = 20\nvacancies = [[1, 5], [1, 6]]\n" + tight},
+  };
+  for (const auto& pile : piles) {
+    const fs::path scenario = write(std::string(pile.name) + ".toml", pile.scenario);
+    for (const char* method : {"md", "fire", "newton"}) {
+      const std::string run = fmt::format("{}-{}", pile.name, method);
+      const Invocation r = granpile(fmt::format("run {} --set relax.method='\"{}\"' --out {}",
+                                                scenario.string(), method, (dir_ / run).string()));
+      ASSERT_EQ(r.status, 0) << run << ": " << r.stderrText;
+      EXPECT_TRUE(summary(run)["minimum_verified"].get<bool>()) << run;
+    }
+    const std::string newton = fmt::format("{}-newton", pile.name);
+    const std::string newtonParticles = readFile(dir_ / newton / "particles.csv");
+    const std::vector<double> peakColumn = column(newtonParticles, "Szz");
+    const double peak = *std::max_element(peakColumn.begin(), peakColumn.end());
+    for (const char* method : {"md", "fire"}) {
+      const std::string run = fmt::format("{}-{}", pile.name, method);
+      EXPECT_EQ(closedPairs(readFile(dir_ / run / "contacts.csv")),
+                closedPairs(readFile(dir_ / newton / "contacts.csv")))
+          << run;
+      const std::string particles = readFile(dir_ / run / "particles.csv");
+      for (const char* component : {"Sxx", "Szz", "Sxz", "Szx"}) {
+        const std::vector<double> a = column(particles, component);
+        const std::vector<double> b = column(newtonParticles, component);
+        ASSERT_EQ(a.size(), b.size());
+        for (std::size_t k = 0; k < a.size(); ++k) {
+          EXPECT_NEAR(a[k], b[k], 1e-4 * peak) << run << " " << component << " grain " << k;
+        }
+      }
+    }
   }
-  std::vector<double> values;
-  while (std::getline(in, line)) {
-    std::size_t start = 0;
-    for (std::size_t k = 0; k < at; ++k) start = line.find(',', start) + 1;
-    values.push_back(std::stod(line.substr(start, line.find(',', start) - start)));
-  }
-  return values;
+  EXPECT_GT(summary("holed-newton")["newton"]["rattler_steps"].get<long>(), 0);
 }
 
 // An ensemble's files do not depend on the thread count; each realisation is the single run of
@@ -163,10 +218,10 @@ TEST_F(Disorder, AnEnsembleIsItsRealisationsAveraged) {
                                    seed, dir.string()))
                   .status,
               0);
-    singles += " " + dir.string();
+    singles += fmt::format(" {}", dir.string());
   }
   const Invocation merged =
-      granpile("ensemble --merge" + singles + " --out " + (dir_ / "merged").string());
+      granpile(fmt::format("ensemble --merge{} --out {}", singles, (dir_ / "merged").string()));
   ASSERT_EQ(merged.status, 0) << merged.stderrText;
   EXPECT_TRUE(readFile(dir_ / "merged/ensemble_rows.csv") ==
               readFile(dir_ / "1/ensemble_rows.csv"));

@@ -142,7 +142,7 @@ MdState getMd(Reader& r) {
   md.keRisingChecks = r.get<std::int64_t>();
   md.previousKineticEnergy = r.get<double>();
   md.previousTotalEnergy = r.get<double>();
-  md.progress = r.get<StepProgress>();
+  md.progress = r.get<RelaxProgress>();
   DampingState& d = md.damping;
   d.gamma = r.get<double>();
   d.measuredAt = r.get<std::int64_t>();
@@ -159,7 +159,7 @@ FireState getFire(Reader& r) {
   fire.angle = r.getVector<double>();
   fire.angularVelocity = r.getVector<double>();
   fire.parameters = r.get<FireParameters>();
-  fire.progress = r.get<StepProgress>();
+  fire.progress = r.get<RelaxProgress>();
   return fire;
 }
 

@@ -24,6 +24,12 @@ enum class CholeskyKind {
   Supernodal,  ///< CHOLMOD's supernodal LL^T: faster for large ones
 };
 
+/// The faster kind for a matrix of this many unknowns: simplicial below 10 000 (measured on the
+/// piles' Hessians, docs/performance.md), supernodal from there.
+inline CholeskyKind choleskyKindFor(long unknowns) {
+  return unknowns >= 10000 ? CholeskyKind::Supernodal : CholeskyKind::Simplicial;
+}
+
 class SparseCholesky {
  public:
   /// With the fill-reducing `ordering` of its analyses (fill_ordering.hpp).

@@ -26,9 +26,8 @@ constexpr int kMaxEscapes = 20;               // saddles left before the run giv
 constexpr double kEscapeShiftStep = 16.0;     // the search for the escape's shift
 constexpr double kWarmStartResidual = 1e-3;   // the linear warm start stops here
 constexpr double kTouchingGap = 1e-6;         // gaps below this fraction of the skin: touching
-constexpr long kStagnation = 100;          // iterations that do not halve the least residual: stop
-constexpr double kMirrorTolerance = 1e-9;  // images this close, in skins, are made exact
-constexpr long kSupernodalUnknowns = 10000;        // Factorisation::Auto: supernodal from here
+constexpr long kStagnation = 100;  // iterations that neither halve the residual nor lower Pi: stop
+constexpr double kMirrorTolerance = 1e-9;          // images this close, in skins, are made exact
 constexpr long kNestedDissectionUnknowns = 60000;  // the half pile's block ordered by METIS
 constexpr double kLocalResidual = 0.1;             // below this, a step that changed at most
 constexpr long kMaxChangedForLocal = 64;           // this many contacts is followed by local
@@ -67,6 +66,11 @@ void NewtonRelaxer::restore(const RelaxState& s) {
   system_.restoreNeighbors(s.neighbors);
 }
 
+void NewtonRelaxer::resized() {
+  Relaxer::resized();
+  start_ = NewtonStart{false, {}};
+}
+
 // The energies, the solver and the linear algebra's space for the pile as it stands.
 void NewtonRelaxer::setUp() {
   ParticleStore& p = system_.world.particles;
@@ -77,7 +81,7 @@ void NewtonRelaxer::setUp() {
   retiredFactorisations_ = retiredCgIterations_ = 0;
   hPattern_ = patternFactorised_ = -1;
   factorisationsSeen_ = changedForCg_ = 0;
-  progress_ = ResidualProgress{};
+  progress_ = RelaxProgress{};
   // A pile that is its own mirror image is solved in its symmetric displacements while its
   // state stays symmetric: its images are first made exact.
   if (settings_.newton.mirror) {
@@ -103,16 +107,16 @@ void NewtonRelaxer::setUp() {
   if (mirror_) symmetric_.emplace(*mirror_, Parity::Symmetric);
   const long unknowns = symmetric_ ? static_cast<long>(symmetric_->size()) : exact_->dofs();
   const Factorisation kind = settings_.newton.factorisation;
-  report_.cholesky = kind == Factorisation::Supernodal ||
-                             (kind == Factorisation::Auto && unknowns >= kSupernodalUnknowns)
-                         ? CholeskyKind::Supernodal
-                         : CholeskyKind::Simplicial;
+  report_.cholesky = kind == Factorisation::Supernodal   ? CholeskyKind::Supernodal
+                     : kind == Factorisation::Simplicial ? CholeskyKind::Simplicial
+                                                         : choleskyKindFor(unknowns);
   solver_ = makeSolver();
   if (symmetric_) {
     reducedMass_ = symmetric_->reduceDiagonal(mass);
     pairWeight_ = symmetric_->reduceDiagonal(Eigen::VectorXd::Ones(exact_->dofs()));
   }
   diameter_ = 2.0 * *std::max_element(p.radius.begin(), p.radius.end());
+  energyScale_ = 0.5 * mass.sum() * w.gravity * diameter_;
   maxChangedForCg_ = kMaxChangedForCg;
   x_ = Eigen::VectorXd::Zero(exact_->dofs());
 }
@@ -180,6 +184,7 @@ RelaxResult NewtonRelaxer::relax(const CheckCallback& onCheck) {
       energy_ = &*exact_;
       pi_ = energy_->energy(x_, system_.neighbors.pairs());
       recent_.assign(1, pi_);
+      progress_.energy = {};  // another energy
       continue;
     }
     // The hook (progress, checkpoints, a stop request) gets the iteration's own residual, not a
@@ -199,7 +204,7 @@ RelaxResult NewtonRelaxer::relax(const CheckCallback& onCheck) {
     const HeldPairs held{heldMask, touching_};
     if (holding) assemble(held);
     if (residual < settings_.residual) {
-      if (!settings_.newton.verifyMinimum) return finish(RelaxEnding::Static);
+      if (!settings_.checkMinimum) return finish(RelaxEnding::Static);
       if (atMinimum()) {
         report_.minimumVerified = true;
         return finish(RelaxEnding::Static);
@@ -217,15 +222,18 @@ RelaxResult NewtonRelaxer::relax(const CheckCallback& onCheck) {
 }
 
 // Whether the iteration has stopped getting closer to static: kStagnation iterations in a row
-// without halving the least residual seen, as at the round-off floor of the forces when the
-// target lies below it. Sets the reason.
+// without halving the least residual seen or lowering Pi by 1e-12 of the pile's weight times a
+// diameter, as at the round-off floor of the forces when the target lies below it (a pile whose
+// grains fall into holes lowers Pi at every step while its residual stays near a weight). Sets
+// the reason.
 bool NewtonRelaxer::stagnated(double residual) {
   const auto iteration = static_cast<long>(report_.residuals.size());
-  if (progress_.since(residual, iteration) < kStagnation) return false;
+  if (progress_.since(residual, pi_, energyScale_, iteration) < kStagnation) return false;
   reason_ = fmt::format(
-      "the Newton iteration stopped getting closer to static: {} iterations did not halve the "
-      "residual {:.3g} (relax.residual = {:.3g} may lie below the round-off of the forces)",
-      kStagnation, progress_.least, settings_.residual);
+      "the Newton iteration stopped getting closer to static: {} iterations neither halved the "
+      "residual {:.3g} nor lowered the energy (relax.residual = {:.3g} may lie below the "
+      "round-off of the forces)",
+      kStagnation, progress_.residual.least, settings_.residual);
   return true;
 }
 
@@ -283,15 +291,18 @@ bool NewtonRelaxer::atMinimum() {
     energy_->hessian(x_, pairs, h_);
     if (solver_->isDefinite(h_.lower, hPattern_)) return true;
   }
-  if (symmetric_) {
-    symmetric_.reset();
-    retiredFactorisations_ += solver_->factorisations();
-    retiredCgIterations_ += solver_->cgIterations();
-    solver_ = makeSolver();
-    hPattern_ = -1;  // the whole H from here on
-    assemble({});
-  }
+  if (symmetric_) leaveSymmetricBlock();
   return solver_->isDefinite(h_.lower, hPattern_);
+}
+
+// From here on the whole H, with a solver of its own, assembled at x (with `held`).
+void NewtonRelaxer::leaveSymmetricBlock(const HeldPairs& held) {
+  symmetric_.reset();
+  retiredFactorisations_ += solver_->factorisations();
+  retiredCgIterations_ += solver_->cgIterations();
+  solver_ = makeSolver();
+  hPattern_ = -1;
+  assemble(held);
 }
 
 // A shift sigma that makes H + sigma M positive definite, within a factor 2 above -lambda_min,
@@ -359,6 +370,59 @@ NewtonRelaxer::Next NewtonRelaxer::escapeSaddle() {
   return Next::Iterate;
 }
 
+// Grains that touch nothing (in a holed or disordered pile, those left above a gap) have no
+// stiffness: H is singular on them and Newton's step for them unbounded, so that the trust
+// region would shrink the whole pile's step to their fall. Their step is set apart instead:
+// straight down to their first touch with a candidate neighbour and on by the overlap their
+// weight makes against the stiffness dt was derived for (at most a skin in all), by giving
+// their rows of H the diagonal m c and of the gradient -m c times that drop, while the rest of
+// the pile takes its own Newton step (no closed contact couples the two). A static state has no
+// such grain, so the state found is the same. A symmetric state's block is left for the whole
+// H first. Returns whether any grain was set apart.
+bool NewtonRelaxer::setRattlersApart(const HeldPairs& held, Eigen::VectorXd& gradient) {
+  const std::span<const IndexPair> pairs = system_.neighbors.pairs();
+  const ParticleStore& p = system_.world.particles;
+  const std::vector<char>& closed = closedAt();
+  std::vector<char> touches(p.size(), 0);
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    if (closed[k] != 0 || (!held.held.empty() && held.held[k] != 0)) {
+      touches[pairs[k].i] = touches[pairs[k].j] = 1;
+    }
+  }
+  std::vector<double> drop(p.size(), settings_.skin);
+  bool any = false;
+  for (std::size_t i = 0; i < p.size(); ++i) any = any || (!p.isFixed(i) && touches[i] == 0);
+  if (!any) return false;
+  if (symmetric_) leaveSymmetricBlock(held);
+  // The fall of grain a onto b (from a's centre above b's, to the distance of their radii).
+  const auto fallOnto = [&](std::size_t a, std::size_t b) {
+    const Vec2 s = p.position[a] - p.position[b];
+    const double reach = p.radius[a] + p.radius[b];
+    const double squared = s.z * s.z - (lengthSquared(s) - reach * reach);
+    if (s.z <= 0.0 || squared < 0.0) return;
+    drop[a] = std::min(drop[a], std::max(0.0, s.z - std::sqrt(squared)));
+  };
+  for (const IndexPair pair : pairs) {
+    if (touches[pair.i] == 0) fallOnto(pair.i, pair.j);
+    if (touches[pair.j] == 0) fallOnto(pair.j, pair.i);
+  }
+  const Eigen::VectorXd& mass = exact_->masses();
+  double* value = h_.lower.valuePtr();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.isFixed(i) || touches[i] != 0) continue;
+    const long k = energy_->unknownOf(i);
+    const double stiffness = mass[k] * baseShift_;
+    const std::array<int, 3>& slot = h_.selfSlot[static_cast<std::size_t>(k / 2)];
+    value[slot[0]] = value[slot[2]] = stiffness;
+    value[slot[1]] = 0.0;
+    gradient[k] = 0.0;
+    const double pressed = p.mass[i] * system_.world.gravity / touching_;
+    gradient[k + 1] = stiffness * std::min(settings_.skin, drop[i] + pressed);
+    ++report_.rattlerSteps;
+  }
+  return true;
+}
+
 // Inexact Newton: the linear solve's tolerance tightens with the residual, so that the
 // convergence stays quadratic, but no further than the target needs: the new gradient is the
 // linear system's residual to first order, so a tenth of target / residual already lands below
@@ -368,9 +432,9 @@ Eigen::VectorXd NewtonRelaxer::direction(const Eigen::VectorXd& g, double residu
                                          const HeldPairs& held, bool factorisedExact) {
   const double tolerance =
       std::min(1e-2, std::max(1e-2 * residual, 0.1 * settings_.residual / residual));
-  Eigen::VectorXd heldGradient;
-  if (holding) heldGradient = energy_->gradient(x_, system_.neighbors.pairs(), held);
-  const Eigen::VectorXd& stepGradient = holding ? heldGradient : g;
+  Eigen::VectorXd stepGradient =
+      holding ? energy_->gradient(x_, system_.neighbors.pairs(), held) : g;
+  if (setRattlersApart(held, stepGradient)) factorisedExact = false;
   const Eigen::VectorXd systemStep = solver_->direction(
       h_.lower, hPattern_, symmetric_ ? symmetric_->reduce(stepGradient) : stepGradient, tolerance,
       factorisedExact || (residual < kCgResidual && fewContactsChanged()), systemMass(),
@@ -528,6 +592,9 @@ RelaxResult NewtonRelaxer::finish(RelaxEnding ending) {
   report_.factorisations = factorisations();
   report_.cgIterations = retiredCgIterations_ + solver_->cgIterations();
   report_.mirrorSymmetric = symmetric_.has_value();
+  if (result.ending == RelaxEnding::Static && settings_.checkMinimum) {
+    result.minimumVerified = report_.minimumVerified;
+  }
   result.newton = report_;
   releaseWork();
   return result;

@@ -18,12 +18,16 @@
 /// symmetric under these steps, so they are solved on the symmetric block of H alone, half the
 /// unknowns.
 ///
+/// A grain that touches nothing (above a hole, or pushed off by grown neighbours) has no
+/// stiffness: its step is set apart as a straight fall onto its neighbours (setRattlersApart), so
+/// that it does not shrink the whole pile's step; a static state has no such grain.
+///
 /// The first step may hold pairs closed that are open (HeldPairs, energy/pile_energy.hpp): from
 /// the untouched lattice the touching ones, from an estimate the ones it expects closed where its
 /// own Hessian is not positive definite (NewtonStart, scenario/coarse_start.hpp).
 ///
 /// At the end H itself must factorise as positive definite (Sylvester's inertia: a true minimum;
-/// not checked where NewtonSettings::verifyMinimum is off), or, at a symmetric state, both its
+/// not checked where RelaxSettings::checkMinimum is off), or, at a symmetric state, both its
 /// symmetric and its antisymmetric block. Otherwise the state is a saddle (or a minimum among the
 /// symmetric states alone), the iteration goes on with the whole H, and: inverse iteration on
 /// (H + sigma M)^-1 M finds the direction of most negative curvature, a line search along it
@@ -61,6 +65,8 @@ class NewtonRelaxer final : public Relaxer {
   StateCheck check() override;
   RelaxState state() const override;
   void restore(const RelaxState& state) override;
+  /// The next relax() starts from the resized pile as an estimate, not from the lattice.
+  void resized() override;
 
  private:
   // One iteration's way on; each returns whether the iteration goes on.
@@ -80,6 +86,8 @@ class NewtonRelaxer final : public Relaxer {
   std::vector<char> pairsToHold();
   // The end: a verified minimum, or a saddle escaped.
   bool atMinimum();
+  void leaveSymmetricBlock(const HeldPairs& held = {});
+  bool setRattlersApart(const HeldPairs& held, Eigen::VectorXd& gradient);
   Next escapeSaddle();
   double escapeShift();
   // A Newton step: its direction, the line search along it, and a longer step where the energy
@@ -128,7 +136,8 @@ class NewtonRelaxer final : public Relaxer {
   long maxChangedForCg_ = 0;     // lowered below the count of each failed attempt
   long changedForCg_ = 0;        // the count the last attempt was made after
   std::vector<char> closedAtX_;  // the pairs closed at x_, once per iteration; empty: not yet
-  ResidualProgress progress_;    // by iteration
+  RelaxProgress progress_;       // by iteration
+  double energyScale_ = 0.0;     // J, the pile's weight times a diameter
 };
 
 }  // namespace granpile

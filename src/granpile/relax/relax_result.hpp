@@ -49,6 +49,7 @@ struct NewtonReport {
   long factorisations = 0;                           ///< sparse factorisations done
   long cgIterations = 0;                             ///< conjugate-gradient iterations done
   long localIterations = 0;                          ///< steps of the grains near changed contacts
+  long rattlerSteps = 0;  ///< steps of grains that touched nothing, set apart (newton_relax.cpp)
 };
 
 /// The result of a relaxation.
@@ -57,6 +58,9 @@ struct RelaxResult {
   RelaxEnding ending = RelaxEnding::StepLimit;  ///< why it ended
   std::string reason;                           ///< for Aborted: what went wrong, step and particle
   std::optional<NewtonReport> newton;  ///< Newton's own report; empty for the other methods
+  /// At a static end of a disk pile with RelaxSettings::checkMinimum: whether the state is a
+  /// verified minimum of the energy; empty where it was not checked.
+  std::optional<bool> minimumVerified;
   bool converged() const { return ending == RelaxEnding::Static; }  ///< reached static state
 };
 

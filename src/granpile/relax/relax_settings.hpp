@@ -32,9 +32,6 @@ enum class Factorisation { Auto, Simplicial, Supernodal };
 /// Newton's method (newton_relax.hpp).
 struct NewtonSettings {
   Factorisation factorisation = Factorisation::Auto;  ///< its sparse Cholesky kind
-  /// At the end, factorise H to check that the state is a minimum, and leave a saddle. Off only
-  /// for the smaller piles of a coarse start below pile L/2 (scenario/coarse_start.hpp).
-  bool verifyMinimum = true;
   /// A pile that is its own mirror image about x = 0 is solved in its symmetric displacements
   /// while it stays symmetric (energy/mirror_symmetry.hpp).
   bool mirror = true;
@@ -59,6 +56,10 @@ struct RelaxSettings {
   double abortOverlap = 0.1;  ///< abort: an overlap above this fraction of the diameter
   /// MD and FIRE abort: this many checks under full gravity without halving the least residual
   long abortStagnantChecks = 1000000;
+  /// Disk laws, at a static end: factorise the Hessian to check that the state is a minimum
+  /// (relax/minimum_check.hpp); Newton leaves a saddle and goes on. Off for the smaller piles
+  /// of a coarse start below pile L/2 (scenario/coarse_start.hpp).
+  bool checkMinimum = true;
   MdSettings md;          ///< read by MD alone
   NewtonSettings newton;  ///< read by Newton alone
 };

@@ -27,15 +27,16 @@ struct ResidualProgress {
   }
 };
 
-/// The least total energy E_kin + E_pot of a stepping run that fell below the one before it by
-/// more than kEnergyProgress of E_pot, and when: a pile that rearranges (a grain rolling off a
-/// perch, an arch giving way) keeps losing energy while its residual grows, and is getting
-/// closer to static; at its round-off floor the energy stays put to far fewer digits.
+/// The least energy of a relaxation (MD's and FIRE's E_kin + E_pot, Newton's Pi) that fell below
+/// the one before it by more than kEnergyProgress of a scale, and when: a pile that rearranges
+/// (a grain rolling off a perch, an arch giving way) keeps losing energy while its residual
+/// grows, and is getting closer to static; at its round-off floor the energy stays put to far
+/// fewer digits.
 struct EnergyProgress {
   static constexpr double kEnergyProgress = 1e-12;
   double least = std::numeric_limits<double>::infinity();
   long at = 0;
-  /// Notes `energy` at `now` (`scale`: E_pot); returns how long ago it last fell.
+  /// Notes `energy` at `now`; returns how long ago it last fell.
   long since(double energy, double scale, long now) {
     if (energy < least - kEnergyProgress * scale) {
       least = energy;
@@ -45,8 +46,8 @@ struct EnergyProgress {
   }
 };
 
-/// A stepping run's progress towards static: by its residual and by its energy.
-struct StepProgress {
+/// A relaxation's progress towards static: by its residual and by its energy.
+struct RelaxProgress {
   ResidualProgress residual;
   EnergyProgress energy;
   /// Notes the check; returns how long ago the run last came closer by either measure.
@@ -82,7 +83,7 @@ struct MdState {
   long keRisingChecks = 0;                  ///< consecutive checks with E_kin rising
   double previousKineticEnergy = 0.0;       ///< E_kin at the previous check
   double previousTotalEnergy = 0.0;         ///< E_kin + E_pot at the previous check
-  StepProgress progress;                    ///< after the ramp, by step
+  RelaxProgress progress;                   ///< after the ramp, by step
   DampingState damping;                     ///< the global damping and its last measurement
 };
 
@@ -99,7 +100,7 @@ struct FireState {
   std::vector<Vec2> position, velocity;
   std::vector<double> angle, angularVelocity;  ///< polygons; empty for disks
   FireParameters parameters;
-  StepProgress progress;  ///< by step
+  RelaxProgress progress;  ///< by step
 };
 
 /// Newton: the iterate, at rest.

@@ -64,10 +64,10 @@ class SteppedRelaxer : public Relaxer {
   virtual bool calm(const StateCheck& check) const = 0;
   /// Why the run must stop because it no longer gets closer to static (empty while it does):
   /// under full gravity, for abortStagnantChecks checks neither has the least residual halved
-  /// nor has the total energy fallen (StepProgress).
+  /// nor has the total energy fallen (RelaxProgress).
   std::string stagnation(const StateCheck& check);
 
-  StepProgress progress_;  ///< under full gravity, by step
+  RelaxProgress progress_;  ///< under full gravity, by step
 };
 
 }  // namespace granpile

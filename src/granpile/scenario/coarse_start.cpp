@@ -11,6 +11,7 @@
 
 #include "granpile/core/cell_grid.hpp"
 #include "granpile/core/parallel.hpp"
+#include "granpile/scenario/pile_disorder.hpp"
 
 namespace granpile {
 namespace {
@@ -99,17 +100,25 @@ std::vector<IndexPair> closedCounterparts(const std::vector<Vec2>& fine, const P
   return expected;
 }
 
+// Whether the pile Newton starts from is the full monodisperse lattice, which the smaller pile
+// scales to: not with holes, nor with sizes disordered from the start ("grow" starts from it).
+bool startsMonodisperse(const ScenarioSpec& spec) {
+  return spec.pile.vacancies.empty() &&
+         (!isDisordered(spec.disorder) || spec.disorder.protocol == DisorderProtocol::Grow);
+}
+
 // startFromSmallerPile, whose pile L/2 checks its minimum when `checkMinimum` (pile L's own start
 // must be a verified minimum; the smaller piles below it only start the next one).
 std::vector<CoarsePileSolve> startFrom(RunPlan& plan, const CoarseCheck& onCheck,
                                        bool checkMinimum) {
   const int coarseL = plan.pile.bottomCount / 2;
   if (plan.settings.method != RelaxMethod::Newton || !plan.spec.relax.coarseStart ||
-      plan.pile.polygon || coarseL < kSmallestCoarsePile) {
+      plan.pile.polygon || coarseL < kSmallestCoarsePile || !startsMonodisperse(plan.spec)) {
     return {};
   }
   ScenarioSpec spec = plan.spec;
   spec.pile.bottomCount = coarseL;
+  spec.disorder = {};  // "grow" starts from the monodisperse pile
   // Which lattice contacts of a pile stay closed depends on the size through the ratio of the
   // compressed contacts' sideways softening, f/r, to the stiffness of the pile's softest
   // deformations, about k (d0/L)^2: on (design overlap / d0) L^2. The smaller pile keeps that
@@ -121,7 +130,7 @@ std::vector<CoarsePileSolve> startFrom(RunPlan& plan, const CoarseCheck& onCheck
       std::min(kMaxCoarseOverlap, s * s * plan.derived.designOverlap / plan.pile.diameter);
   RunPlan coarse = planRun(spec);
   coarse.settings.residual = std::max(coarse.settings.residual, kCoarseResidual);
-  coarse.settings.newton.verifyMinimum = checkMinimum;
+  coarse.settings.checkMinimum = checkMinimum;
   coarse.settings.newton.localMinGrains = plan.settings.newton.localMinGrains;
   const std::vector<Vec2> lattice = coarse.world.particles.position;  // before its own start
   std::vector<CoarsePileSolve> solves = startFrom(coarse, onCheck, false);

@@ -48,7 +48,9 @@ struct CoarsePileSolve {
 /// solve, and the pile above it starts from the lattice.
 using CoarseCheck = std::function<bool(int bottomCount, const StateCheck&)>;
 
-/// For a Newton disk pile with relax.coarse_start and L/2 >= kSmallestCoarsePile: moves
+/// For a Newton disk pile with relax.coarse_start and L/2 >= kSmallestCoarsePile that starts from
+/// the whole monodisperse lattice (no pile.vacancies; disorder only by "grow", which settles
+/// that pile first, its smaller pile monodisperse too): moves
 /// plan.world's mobile particles to the estimate from pile L/2, and sets plan.newtonStart to
 /// that estimate with the contacts that pile L/2 predicts closed. Returns the smaller piles solved,
 /// smallest first (empty when none was).

@@ -105,11 +105,6 @@ void checkDisorder(const ScenarioSpec& s, const Checker& c) {
   if (disordered && s.pile.shape == PileShape::Polygon) {
     c.fail("disorder.size", "applies to disks only (pile.shape = \"disk\")");
   }
-  if (disordered && s.relax.method == RelaxMethod::Newton) {
-    c.fail("relax.method",
-           "= \"newton\" does not yet relax disordered piles; use \"md\" or "
-           "\"fire\"");
-  }
   const long layers = pileLayerCount(s.pile.bottomCount);
   for (std::size_t k = 0; k < s.pile.vacancies.size(); ++k) {
     const auto [row, index] = s.pile.vacancies[k];
@@ -356,6 +351,7 @@ RelaxSettings relaxSettings(const ScenarioSpec& spec, const DerivedParameters& d
       kMinStagnantChecks,
       kStagnantPeriods * slowestPeriodSteps(d, r) / static_cast<double>(r.checkEvery)));
   r.md = mdSettings(spec, d, r, check);
+  r.checkMinimum = spec.relax.checkMinimum;
   r.newton.mirror = spec.relax.mirrorSymmetry;
   r.newton.factorisation = spec.relax.factorisation;
   return r;

@@ -114,6 +114,7 @@ nlohmann::json newtonJson(const NewtonReport& r, const RunOutcome& o) {
           {"factorisations", r.factorisations},
           {"cg_iterations", r.cgIterations},
           {"local_iterations", r.localIterations},
+          {"rattler_steps", r.rattlerSteps},
           {"coarse_piles", coarsePilesJson(o.coarsePiles)},
           {"residuals", r.residuals}};
 }
@@ -151,6 +152,8 @@ nlohmann::json summaryJson(const RunOutcome& o) {
       {"aborted",
        o.relax.reason.empty() ? nlohmann::json(nullptr) : nlohmann::json(o.relax.reason)},
       {"relax_method", choiceName("relax.method", plan.settings.method)},
+      {"minimum_verified", o.relax.minimumVerified ? nlohmann::json(*o.relax.minimumVerified)
+                                                   : nlohmann::json(nullptr)},
       {"newton", o.relax.newton ? newtonJson(*o.relax.newton, o) : nlohmann::json(nullptr)},
       {"md", plan.settings.method == RelaxMethod::Md
                  ? nlohmann::json{{"adaptive_damping", plan.settings.md.adaptiveDamping},

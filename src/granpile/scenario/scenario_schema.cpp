@@ -260,6 +260,15 @@ std::vector<ScenarioKey> relaxKeys() {
        "true",
        "refuse a time step beyond the stability limit; false lets it run (and abort)",
        field<&S::relax, &RelaxSection::checkDt>()},
+      {"relax.check_minimum",
+       KeyType::Boolean,
+       "-",
+       {},
+       "true",
+       "disk laws: at a static end, factorise the Hessian of the potential energy to check that "
+       "the state is a minimum, not a saddle (summary.json's minimum_verified; \"newton\" "
+       "leaves a saddle and goes on); false: no check",
+       field<&S::relax, &RelaxSection::checkMinimum>()},
       {"relax.coarse_start",
        KeyType::Boolean,
        "-",

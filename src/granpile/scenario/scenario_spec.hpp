@@ -77,6 +77,7 @@ struct RelaxSection {
   RelaxMethod method = RelaxMethod::Md;               ///< damped Gear MD, FIRE 2.0 or Newton
   std::optional<double> dt;                           ///< s; default t_c / 50
   bool checkDt = true;                                ///< refuse an unstable dt
+  bool checkMinimum = true;                           ///< disk laws: is the end a minimum?
   bool coarseStart = true;                            ///< Newton: start from the static pile L/2
   Factorisation factorisation = Factorisation::Auto;  ///< Newton's sparse Cholesky kind
   bool mirrorSymmetry = true;           ///< Newton: a symmetric pile in its symmetric half

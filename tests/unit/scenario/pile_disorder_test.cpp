@@ -55,7 +55,9 @@ TEST(PileDisorder, ASeedGivesOnePileAndAnotherSeedAnother) {
   EXPECT_EQ(same, 0);
   // The fixed row keeps d0 unless disorder.bottom.
   for (std::size_t i = 0; i < p.size(); ++i) {
-    if (p.isFixed(i)) EXPECT_EQ(a[i], kD0);
+    if (p.isFixed(i)) {
+      EXPECT_EQ(a[i], kD0);
+    }
   }
   d.bottom = true;
   const std::vector<double> withBottom = disorderedDiameters(p, d, kD0);
@@ -123,7 +125,9 @@ TEST(PileDisorder, ResizedGrainsCarryTheirMassAndInertia) {
     EXPECT_DOUBLE_EQ(p.mass[i], m0 * diameter * diameter / (kD0 * kD0));
     EXPECT_DOUBLE_EQ(p.inertia[i], 0.5 * p.mass[i] * p.radius[i] * p.radius[i]);
     EXPECT_EQ(p.isFixed(i), p.layer[i] == 0);
-    if (!p.isFixed(i)) EXPECT_DOUBLE_EQ(p.invMass[i], 1.0 / p.mass[i]);
+    if (!p.isFixed(i)) {
+      EXPECT_DOUBLE_EQ(p.invMass[i], 1.0 / p.mass[i]);
+    }
   }
   resizeGrains(p, target, 1.0, kD0, m0, DisorderMass::Constant);
   for (std::size_t i = 0; i < p.size(); ++i) EXPECT_EQ(p.mass[i], m0);
