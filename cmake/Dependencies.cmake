@@ -57,3 +57,17 @@ endforeach()
 # separator's dense Schur complement (linalg/supernodal_halves.cpp).
 find_package(BLAS REQUIRED)
 find_package(LAPACK REQUIRED)
+# OpenMPI (Debian's libopenmpi-dev) spreads an ensemble's realisations over the ranks of an
+# mpirun launch (app/ranks.hpp): used where found unless GRANPILE_MPI is OFF; ON requires it.
+set(GRANPILE_MPI AUTO CACHE STRING "Ensembles over MPI ranks: AUTO (where found), ON or OFF")
+set_property(CACHE GRANPILE_MPI PROPERTY STRINGS AUTO ON OFF)
+set(GRANPILE_MPI_FOUND FALSE)
+if(GRANPILE_MPI STREQUAL "ON")
+  find_package(MPI COMPONENTS CXX REQUIRED)
+elseif(GRANPILE_MPI STREQUAL "AUTO")
+  find_package(MPI COMPONENTS CXX QUIET)
+endif()
+if(MPI_CXX_FOUND)
+  set(GRANPILE_MPI_FOUND TRUE)
+endif()
+message(STATUS "granpile: ensembles over MPI ranks: ${GRANPILE_MPI_FOUND}")

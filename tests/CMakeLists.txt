@@ -40,7 +40,9 @@ add_executable(granpile_tests
 target_link_libraries(granpile_tests PRIVATE granpile::core SuiteSparse::AMD GTest::gtest_main GTest::gmock)
 target_compile_definitions(granpile_tests PRIVATE
   GRANPILE_BINARY="$<TARGET_FILE:granpile>"
-  GRANPILE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  GRANPILE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  # mpirun, where the build spreads ensembles over MPI ranks; empty otherwise.
+  GRANPILE_MPIEXEC="$<$<BOOL:${GRANPILE_MPI_FOUND}>:${MPIEXEC_EXECUTABLE}>")
 add_dependencies(granpile_tests granpile)
 granpile_set_warnings(granpile_tests)
 include(GoogleTest)

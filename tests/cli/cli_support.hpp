@@ -29,12 +29,25 @@ inline std::string readFile(const fs::path& path) {
   return s.str();
 }
 
-/// Runs `granpile ARGS`, capturing stderr into `errFile`.
-inline Invocation runGranpile(const std::string& args, const fs::path& errFile) {
-  const std::string cmd =
-      std::string(GRANPILE_BINARY) + " " + args + " 2>" + errFile.string() + " >/dev/null";
+/// Runs the shell command `command`, capturing stderr into `errFile`.
+inline Invocation runCommand(const std::string& command, const fs::path& errFile) {
+  const std::string cmd = command + " 2>" + errFile.string() + " >/dev/null";
   const int status = std::system(cmd.c_str());
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, readFile(errFile)};
+}
+
+/// Runs `granpile ARGS`, capturing stderr into `errFile`.
+inline Invocation runGranpile(const std::string& args, const fs::path& errFile) {
+  return runCommand(std::string(GRANPILE_BINARY) + " " + args, errFile);
+}
+
+/// Runs `mpirun -np RANKS granpile ARGS` (OpenMPI's, allowed to run as root and on more ranks
+/// than cores), capturing stderr into `errFile`.
+inline Invocation runGranpileOnRanks(int ranks, const std::string& args, const fs::path& errFile) {
+  return runCommand("OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 " +
+                        std::string(GRANPILE_MPIEXEC) + " --oversubscribe -np " +
+                        std::to_string(ranks) + " " + GRANPILE_BINARY + " " + args,
+                    errFile);
 }
 
 /// A test fixture with its own scratch folder.
@@ -54,6 +67,10 @@ class CliTest : public testing::Test {
     return dir_ / name;
   }
   Invocation granpile(const std::string& args) { return runGranpile(args, dir_ / "stderr.txt"); }
+  /// `granpile ARGS` on `ranks` MPI ranks.
+  Invocation granpileOnRanks(int ranks, const std::string& args) {
+    return runGranpileOnRanks(ranks, args, dir_ / "stderr.txt");
+  }
   fs::path dir_;
 };
 

@@ -188,6 +188,36 @@ TEST_F(Disorder, MdFireAndNewtonReachOneStaticMinimum) {
   EXPECT_GT(summary("holed-newton")["newton"]["rattler_steps"].get<long>(), 0);
 }
 
+// An ensemble spread over 1 or 2 MPI ranks writes the threaded one's files, bit for bit; a
+// folder it may not write into is refused on every rank.
+TEST_F(Disorder, AnEnsembleOnMpiRanksIsTheThreadedOne) {
+  if (std::string(GRANPILE_MPIEXEC).empty()) GTEST_SKIP() << "built without MPI";
+  const fs::path scenario = write("grown.toml", kGrown);
+  const std::string args = fmt::format("ensemble {} --realisations 5 --seed 21", scenario.string());
+  ASSERT_EQ(granpile(args + " --threads 2 --out " + (dir_ / "threads").string()).status, 0);
+  for (const int ranks : {1, 2}) {
+    const std::string out = fmt::format("ranks{}", ranks);
+    const Invocation r =
+        granpileOnRanks(ranks, args + " --threads 1 --out " + (dir_ / out).string());
+    ASSERT_EQ(r.status, 0) << r.stderrText;
+    EXPECT_TRUE(readFile(dir_ / out / "ensemble_rows.csv") ==
+                readFile(dir_ / "threads/ensemble_rows.csv"))
+        << out;
+    for (int seed = 21; seed <= 25; ++seed) {
+      const std::string rows = fmt::format("realisation-{}/rows.csv", seed);
+      EXPECT_TRUE(readFile(dir_ / out / rows) == readFile(dir_ / "threads" / rows)) << out << rows;
+    }
+    const auto s = nlohmann::json::parse(readFile(dir_ / out / "ensemble_summary.json"));
+    EXPECT_EQ(s["ranks"], ranks);
+    EXPECT_EQ(s["converged"], 5);
+  }
+  fs::create_directories(dir_ / "taken");
+  write("taken/notes.txt", "not a run\n");
+  const Invocation refused = granpileOnRanks(2, args + " --out " + (dir_ / "taken").string());
+  EXPECT_EQ(refused.status, 2) << refused.stderrText;
+  EXPECT_EQ(readFile(dir_ / "taken/notes.txt"), "not a run\n");
+}
+
 // An ensemble's files do not depend on the thread count; each realisation is the single run of
 // its seed (a cluster's job array gives the same), and the ensemble's mean and standard
 // deviation are those of the realisations' own rows.
@@ -243,7 +273,8 @@ TEST_F(Disorder, AnEnsembleIsItsRealisationsAveraged) {
   EXPECT_THAT(other.stderrText, testing::HasSubstr("differs from that of"));
   EXPECT_FALSE(fs::exists(dir_ / "m2"));
   EXPECT_FALSE(fs::exists(dir_ / "m3"));
-  // A run that did not end static is listed as failed, and the merge says so (exit 4).
+  // A run that did not end static is listed as failed, and the merge ends with its status (3:
+  // its step limit came first).
   ASSERT_EQ(granpile("run " + scenario.string() +
                      " --set disorder.seed=15 --set relax.max_steps=100 --out " +
                      (dir_ / "short").string())
@@ -252,7 +283,7 @@ TEST_F(Disorder, AnEnsembleIsItsRealisationsAveraged) {
   const Invocation partial =
       granpile("ensemble --merge" + singles + " " + (dir_ / "short").string() + " --out " +
                (dir_ / "m4").string());
-  EXPECT_EQ(partial.status, 4);
+  EXPECT_EQ(partial.status, 3);
   const auto failed = nlohmann::json::parse(readFile(dir_ / "m4/ensemble_summary.json"))["failed"];
   EXPECT_EQ(failed,
             nlohmann::json::parse(R"j([{"seed": 15, "reason": "not static (step limit)"}])j"));

@@ -31,16 +31,6 @@ void EnsembleProfile::add(std::span<const std::int32_t> layers, std::span<const 
   }
 }
 
-void EnsembleProfile::add(const ParticleStore& p, const PileAnalysis& a) {
-  std::vector<EnsembleValues> values(p.size());
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const Stress2& s = a.stress[i];
-    const PrincipalStress& q = a.principal[i];
-    values[i] = {s.xx, s.zz, s.xz, s.zx, q.max, q.min, q.phiDeg};
-  }
-  add(p.layer, a.X, values);
-}
-
 EnsembleStat EnsembleProfile::stat(std::size_t i, std::size_t q) const {
   const auto n = static_cast<double>(count_);
   const double sd = count_ > 1 ? std::sqrt(squares_[i][q] / (n - 1.0)) : 0.0;

@@ -9,9 +9,6 @@
 #include <span>
 #include <vector>
 
-#include "granpile/analysis/pile_analysis.hpp"
-#include "granpile/particles/particle_store.hpp"
-
 namespace granpile {
 
 /// The quantities averaged, in ensemble_rows.csv's order.
@@ -34,8 +31,6 @@ class EnsembleProfile {
   /// same grains in the same layers (throws std::invalid_argument otherwise).
   void add(std::span<const std::int32_t> layers, std::span<const double> X,
            std::span<const EnsembleValues> values);
-  /// Adds one realisation's relaxed pile.
-  void add(const ParticleStore& particles, const PileAnalysis& analysis);
 
   long realisations() const { return count_; }  ///< added so far
   std::size_t grains() const { return layer_.size(); }
