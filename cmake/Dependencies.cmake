@@ -5,6 +5,8 @@ find_package(fmt REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED)
+# The power diagram of the grains for analysis.volume = "voronoi" (analysis/radical_cells.hpp).
+find_package(CGAL 5 REQUIRED)
 find_package(Threads REQUIRED)
 # One OpenMP runtime, LLVM's (Debian's libomp-14-dev), serves granpile's parallel regions and
 # CHOLMOD's, through the GOMP_* entry points that GCC's code and Debian's libcholmod call. GCC's

@@ -10,7 +10,8 @@ import os
 import numpy as np
 
 PARTICLE_COLUMNS = ["id", "layer", "fixed", "x", "z", "angle", "vx", "vz",
-                    "Sxx", "Szz", "Sxz", "Szx", "omega", "shape", "diameter"]
+                    "Sxx", "Szz", "Sxz", "Szx", "omega", "shape", "diameter",
+                    "volume"]
 CONTACT_COLUMNS = ["i", "j", "cx", "cz", "nx", "nz", "overlap", "fn", "area"]
 ROW_COLUMNS = ["row", "index", "x", "X", "Sxx", "Szz", "Sxz", "Szx", "Smax", "Smin", "phi_deg",
                "angle"]

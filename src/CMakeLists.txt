@@ -35,6 +35,7 @@ add_library(granpile_core STATIC
   granpile/analysis/stress.cpp
   granpile/analysis/ensemble_profile.cpp
   granpile/analysis/pile_analysis.cpp
+  granpile/analysis/radical_cells.cpp
   granpile/io/atomic_file.cpp
   granpile/io/input_file.cpp
   granpile/io/rows_csv_reader.cpp
@@ -53,7 +54,8 @@ target_compile_options(granpile_core PUBLIC -ffp-contract=off)
 target_link_libraries(granpile_core PUBLIC fmt::fmt nlohmann_json::nlohmann_json granpile_openmp
                                      Eigen3::Eigen
                                      PRIVATE tomlplusplus::tomlplusplus SuiteSparse::CHOLMOD SuiteSparse::AMD
-                                     SuiteSparse::SuiteSparseConfig LAPACK::LAPACK BLAS::BLAS)
+                                     SuiteSparse::SuiteSparseConfig LAPACK::LAPACK BLAS::BLAS
+                                     CGAL::CGAL)
 target_compile_definitions(granpile_core PUBLIC GRANPILE_VERSION="${PROJECT_VERSION}")
 granpile_set_warnings(granpile_core)
 granpile_set_sanitizers(granpile_core)

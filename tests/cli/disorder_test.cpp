@@ -85,18 +85,16 @@ TEST_F(Disorder, GrownDisorderSettlesOnTheActualWeightAndOneSeedGivesOnePile) {
   expectSameFiles("a", "b");
   // particles.csv gives each grain its drawn diameter: d0 for the fixed row (disorder.bottom is
   // off), within d0 (1 +- r/2) and not d0 for the mobile ones.
-  std::istringstream particles(readFile(dir_ / "a/particles.csv"));
-  std::string line;
-  std::getline(particles, line);
+  const std::string particles = readFile(dir_ / "a/particles.csv");
+  const std::vector<double> diameters = column(particles, "diameter");
+  const std::vector<double> fixed = column(particles, "fixed");
   long mobile = 0;
-  while (std::getline(particles, line)) {
-    const double diameter = std::stod(line.substr(line.rfind(',') + 1));
-    const bool fixed = line.find(",0,1,") != std::string::npos;  // id,layer 0,fixed 1
-    if (fixed) {
-      EXPECT_EQ(diameter, 1.5e-3) << line;
+  for (std::size_t i = 0; i < diameters.size(); ++i) {
+    if (fixed[i] != 0.0) {
+      EXPECT_EQ(diameters[i], 1.5e-3) << "grain " << i;
     } else {
-      EXPECT_NE(diameter, 1.5e-3) << line;
-      EXPECT_LE(std::abs(diameter / 1.5e-3 - 1.0), 0.5 * 0.0333333 + 1e-15) << line;
+      EXPECT_NE(diameters[i], 1.5e-3) << "grain " << i;
+      EXPECT_LE(std::abs(diameters[i] / 1.5e-3 - 1.0), 0.5 * 0.0333333 + 1e-15) << "grain " << i;
       ++mobile;
     }
   }
@@ -186,6 +184,46 @@ TEST_F(Disorder, MdFireAndNewtonReachOneStaticMinimum) {
     }
   }
   EXPECT_GT(summary("holed-newton")["newton"]["rattler_steps"].get<long>(), 0);
+}
+
+// analysis.volume = "voronoi" divides the same force moments by each grain's radical cell: on
+// the grown pile S V^(i) is the lattice run's grain by grain, and on the monodisperse pile the
+// cells of row 1 under row 2 (between the fixed row and two grains of row 2; row 1's two end
+// grains on either side reach the surface) are the lattice cell to the overlaps' strain.
+TEST_F(Disorder, VoronoiVolumesDivideTheSameForceMoments) {
+  const std::string voronoi = " --set analysis.volume='\"voronoi\"'";
+  const fs::path grown = write("grown.toml", kGrown);
+  const fs::path plain = write("plain.toml", "[pile]\nL = 20\n[relax]\nmethod = \"fire\"\n");
+  for (const auto& [scenario, name] : {std::pair{grown, "grown"}, std::pair{plain, "plain"}}) {
+    ASSERT_EQ(granpile(fmt::format("run {} --out {}", scenario.string(),
+                                   (dir_ / (std::string(name) + "-lattice")).string()))
+                  .status,
+              0);
+    ASSERT_EQ(granpile(fmt::format("run {}{} --out {}", scenario.string(), voronoi,
+                                   (dir_ / (std::string(name) + "-voronoi")).string()))
+                  .status,
+              0);
+  }
+  const double cell = std::sqrt(3.0) / 2.0 * 1.5e-3 * 1.5e-3;
+  const std::string lattice = readFile(dir_ / "grown-lattice/particles.csv");
+  const std::string cells = readFile(dir_ / "grown-voronoi/particles.csv");
+  const std::vector<double> szzL = column(lattice, "Szz"), volL = column(lattice, "volume");
+  const std::vector<double> szzV = column(cells, "Szz"), volV = column(cells, "volume");
+  ASSERT_EQ(szzL.size(), szzV.size());
+  for (std::size_t i = 0; i < szzL.size(); ++i) {
+    EXPECT_DOUBLE_EQ(volL[i], cell);
+    EXPECT_NEAR(szzV[i] * volV[i], szzL[i] * volL[i], 1e-12 * std::abs(szzL[i] * volL[i]))
+        << "grain " << i;
+  }
+  const std::string plainCells = readFile(dir_ / "plain-voronoi/particles.csv");
+  const std::vector<double> layer = column(plainCells, "layer"), vol = column(plainCells, "volume");
+  long inner = 0;
+  for (std::size_t i = 2; i + 2 < layer.size(); ++i) {
+    if (layer[i - 2] != 1 || layer[i] != 1 || layer[i + 2] != 1) continue;
+    EXPECT_NEAR(vol[i] / cell, 1.0, 1e-3) << "grain " << i;
+    ++inner;
+  }
+  EXPECT_EQ(inner, 13);  // row 1 has 17 grains
 }
 
 // An ensemble spread over 1 or 2 MPI ranks writes the threaded one's files, bit for bit; a

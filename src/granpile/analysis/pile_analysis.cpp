@@ -79,7 +79,9 @@ void countNetwork(const ParticleStore& p, std::span<const Contact> contacts, Pil
 PileAnalysis analysePile(const ParticleStore& particles, std::span<const Contact> contacts,
                          const PileFrame& frame) {
   PileAnalysis out;
-  out.stress = particleStress(particles, contacts, frame.volume);
+  out.stress = particleStress(particles, contacts, frame.volume, frame.cellVolumes);
+  out.volume = frame.cellVolumes.empty() ? std::vector<double>(particles.size(), frame.volume)
+                                         : frame.cellVolumes;
   const double scale = frame.width / frame.mobileWeight;
   const double dX = frame.diameter / frame.width;
   double ratioSum = 0.0;

@@ -21,7 +21,10 @@ struct PileFrame {
   double xLeft = 0.0;         ///< m, left edge of the bottom row
   double mobileWeight = 0.0;  ///< m g of all mobile particles, N
   double volume = 0.0;        ///< V^(i), m^2 (sqrt(3)/2 d0^2: the triangular-lattice cell)
-  double diameter = 0.0;      ///< d0, m
+  /// V^(i) of each particle (analysis.volume = "voronoi", radical_cells.hpp); empty: `volume`
+  /// for every one.
+  std::vector<double> cellVolumes;
+  double diameter = 0.0;  ///< d0, m
 };
 
 /// Closed and open contacts of one region of the pile.
@@ -44,6 +47,7 @@ struct PileAnalysis {
   std::vector<Stress2> stress;             ///< dimensionless S per particle
   std::vector<PrincipalStress> principal;  ///< principal values of S per particle
   std::vector<double> X;                   ///< dimensionless x per particle
+  std::vector<double> volume;              ///< V^(i) of the stress per particle, m^2
   double row1SumSzzDx = 0.0;               ///< sum over layer 1 of S_zz dX, dX = d0/l
   double row1CentreSxxOverSzz = 0.0;       ///< mean S_xx/S_zz over |X - 0.5| < 0.1 in layer 1
   double bottomLoadOverWeight = 0.0;       ///< vertical force on the fixed row / (m g)

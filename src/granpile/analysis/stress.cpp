@@ -15,13 +15,16 @@ void addDyad(Stress2& s, Vec2 arm, Vec2 f, double scale) {
 }  // namespace
 
 std::vector<Stress2> particleStress(const ParticleStore& particles,
-                                    std::span<const Contact> contacts, double volume) {
+                                    std::span<const Contact> contacts, double volume,
+                                    std::span<const double> cellVolumes) {
   std::vector<Stress2> stress(particles.size());
-  const double scale = 1.0 / volume;
+  const auto scale = [&](std::size_t i) {
+    return 1.0 / (cellVolumes.empty() ? volume : cellVolumes[i]);
+  };
   for (const Contact& c : contacts) {
     const Vec2 fOnJ = c.normalForce * c.normal;  // what i exerts on j
-    addDyad(stress[c.i], c.point - particles.position[c.i], fOnJ, scale);
-    addDyad(stress[c.j], c.point - particles.position[c.j], -fOnJ, scale);
+    addDyad(stress[c.i], c.point - particles.position[c.i], fOnJ, scale(c.i));
+    addDyad(stress[c.j], c.point - particles.position[c.j], -fOnJ, scale(c.j));
   }
   return stress;
 }

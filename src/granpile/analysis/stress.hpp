@@ -31,9 +31,11 @@ struct PrincipalStress {
   double phiDeg = 0.0;  ///< Eq. 4: angle of the major axis, counterclockwise from horizontal
 };
 
-/// Eq. 3 for every particle; `volume` is V^(i), the same for all (sqrt(3)/2 d0^2 by default).
+/// Eq. 3 for every particle; V^(i) is `cellVolumes[i]`, or where that is empty `volume` for all
+/// (sqrt(3)/2 d0^2 by default).
 std::vector<Stress2> particleStress(const ParticleStore& particles,
-                                    std::span<const Contact> contacts, double volume);
+                                    std::span<const Contact> contacts, double volume,
+                                    std::span<const double> cellVolumes = {});
 
 /// sigma+, sigma-, sigma*, the eigenvalues and phi = arctan((max - xx)/xz), in (-90, 90].
 /// For xz = 0 the axes are the coordinate axes: phi = 0 when xx >= zz, else 90.

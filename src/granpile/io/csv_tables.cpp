@@ -9,14 +9,15 @@ namespace granpile {
 
 void writeParticlesCsv(TextStream& out, const ParticleStore& p, const PileAnalysis& a) {
   auto it = out.it();
-  fmt::format_to(it, "id,layer,fixed,x,z,angle,vx,vz,Sxx,Szz,Sxz,Szx,omega,shape,diameter\n");
+  fmt::format_to(it,
+                 "id,layer,fixed,x,z,angle,vx,vz,Sxx,Szz,Sxz,Szx,omega,shape,diameter,volume\n");
   for (std::size_t i = 0; i < p.size(); ++i) {
     const Stress2& s = a.stress[i];
     const long shape = p.isPolygon(i) ? static_cast<long>(p.shapeIndex[i]) : -1;
-    fmt::format_to(it, "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", i, p.layer[i],
+    fmt::format_to(it, "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", i, p.layer[i],
                    p.isFixed(i) ? 1 : 0, p.position[i].x, p.position[i].z, p.angle[i],
                    p.velocity[i].x, p.velocity[i].z, s.xx, s.zz, s.xz, s.zx, p.angularVelocity[i],
-                   shape, 2.0 * p.radius[i]);
+                   shape, 2.0 * p.radius[i], a.volume[i]);
     out.pass();
   }
 }

@@ -11,7 +11,7 @@
 
 namespace granpile {
 
-/// particles.csv: id,layer,fixed,x,z,angle,vx,vz,Sxx,Szz,Sxz,Szx,omega,shape,diameter.
+/// particles.csv: id,layer,fixed,x,z,angle,vx,vz,Sxx,Szz,Sxz,Szx,omega,shape,diameter,volume.
 void writeParticlesCsv(TextStream& out, const ParticleStore& particles,
                        const PileAnalysis& analysis);
 

@@ -105,6 +105,9 @@ void checkDisorder(const ScenarioSpec& s, const Checker& c) {
   if (disordered && s.pile.shape == PileShape::Polygon) {
     c.fail("disorder.size", "applies to disks only (pile.shape = \"disk\")");
   }
+  if (s.analysis.volume == StressVolume::Voronoi && s.pile.shape == PileShape::Polygon) {
+    c.fail("analysis.volume", "= \"voronoi\" applies to disks only (pile.shape = \"disk\")");
+  }
   const long layers = pileLayerCount(s.pile.bottomCount);
   for (std::size_t k = 0; k < s.pile.vacancies.size(); ++k) {
     const auto [row, index] = s.pile.vacancies[k];

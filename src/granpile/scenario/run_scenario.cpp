@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "granpile/analysis/radical_cells.hpp"
 #include "granpile/core/parallel.hpp"
 #include "granpile/io/atomic_file.hpp"
 #include "granpile/io/csv_tables.hpp"
@@ -64,9 +65,11 @@ RunOutcome runPlan(RunPlan plan, const RunHook& hook, const RelaxState* resume,
   out.contacts = sim.contacts();
   out.neighborBuilds = sim.neighbors().builds();
   out.finalState = sim.state();
-  out.analysis =
-      analysePile(out.particles, out.contacts,
-                  pileFrame(out.particles, out.plan.pile.diameter, out.plan.world.gravity));
+  PileFrame frame = pileFrame(out.particles, out.plan.pile.diameter, out.plan.world.gravity);
+  if (out.plan.spec.analysis.volume == StressVolume::Voronoi) {
+    frame.cellVolumes = radicalCellAreas(out.particles);
+  }
+  out.analysis = analysePile(out.particles, out.contacts, frame);
   return out;
 }
 

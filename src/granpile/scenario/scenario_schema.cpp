@@ -330,6 +330,11 @@ std::vector<ScenarioKey> relaxKeys() {
        "checks under full gravity and E_kin + E_pot has not fallen by 1e-12 of E_pot: the pile is "
        "not getting closer to static",
        field<&S::relax, &RelaxSection::abortStagnantChecks>()},
+      {"analysis.volume", KeyType::Text, "-", oneOf({"lattice", "voronoi"}), "\"lattice\"",
+       "each grain's volume V^(i) in the stress (Eq. 3): \"lattice\" sqrt(3)/2 d0^2 "
+       "(Luding's choice), \"voronoi\" its radical Voronoi cell (disks; ended one diameter "
+       "from the grain on the surface)",
+       field<&S::analysis, &AnalysisSection::volume>()},
   };
 }
 

@@ -98,6 +98,14 @@ struct RelaxSection {
   std::optional<long> abortStagnantChecks;
 };
 
+/// Each grain's volume in the stress: the lattice cell, or its radical Voronoi cell.
+enum class StressVolume { Lattice, Voronoi };
+
+/// [analysis]
+struct AnalysisSection {
+  StressVolume volume = StressVolume::Lattice;
+};
+
 /// A whole scenario.
 struct ScenarioSpec {
   std::string name = "pile";  ///< free text, echoed in summary.json
@@ -106,6 +114,7 @@ struct ScenarioSpec {
   GravitySection gravity;
   RelaxSection relax;
   DisorderSection disorder;
+  AnalysisSection analysis;
   /// Where each key that was set came from: "file.toml:12" or "--set". Used in error messages.
   std::map<std::string, std::string> origin;
   std::string source;                  ///< the scenario file's path (or a stand-in name)

@@ -36,13 +36,13 @@ TEST(CsvTables, ParticlesCsvHoldsEveryParticleAsWritten) {
   const auto lines =
       cellsOf(textOf([&](TextStream& out) { writeParticlesCsv(out, o.particles, o.analysis); }));
   ASSERT_EQ(lines.size(), o.particles.size() + 1);
-  EXPECT_EQ(lines[0],
-            (std::vector<std::string>{"id", "layer", "fixed", "x", "z", "angle", "vx", "vz", "Sxx",
-                                      "Szz", "Sxz", "Szx", "omega", "shape", "diameter"}));
+  EXPECT_EQ(lines[0], (std::vector<std::string>{"id", "layer", "fixed", "x", "z", "angle", "vx",
+                                                "vz", "Sxx", "Szz", "Sxz", "Szx", "omega", "shape",
+                                                "diameter", "volume"}));
   long checked = 0;
   for (std::size_t i = 0; i < o.particles.size(); ++i) {
     const auto& c = lines[i + 1];
-    ASSERT_EQ(c.size(), 15u);
+    ASSERT_EQ(c.size(), 16u);
     EXPECT_EQ(std::stol(c[0]), static_cast<long>(i));
     EXPECT_EQ(std::stoi(c[1]), o.particles.layer[i]);
     EXPECT_EQ(c[2] == "1", o.particles.isFixed(i));
@@ -50,6 +50,7 @@ TEST(CsvTables, ParticlesCsvHoldsEveryParticleAsWritten) {
     EXPECT_EQ(std::stod(c[4]), o.particles.position[i].z);
     EXPECT_EQ(std::stod(c[9]), o.analysis.stress[i].zz);
     EXPECT_EQ(std::stod(c[14]), 2.0 * o.particles.radius[i]);
+    EXPECT_EQ(std::stod(c[15]), o.analysis.volume[i]);
     ++checked;
   }
   EXPECT_GT(checked, 10);

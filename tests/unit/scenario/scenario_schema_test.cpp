@@ -83,8 +83,8 @@ TEST(ScenarioSchema, EnumeratedKeysTakeTheirChoicesOnly) {
     }
   }
   // pile.shape, pile.polygon_size, relax.method, relax.factorisation, disorder.distribution,
-  // disorder.mass, disorder.protocol
-  EXPECT_EQ(checked, 7);
+  // disorder.mass, disorder.protocol, analysis.volume
+  EXPECT_EQ(checked, 8);
 }
 
 }  // namespace
