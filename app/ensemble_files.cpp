@@ -76,7 +76,7 @@ void writeEnsemble(OutputFolder& folder, const std::vector<Realisation>& runs,
   for (const Realisation& r : runs) {
     if (r.ending != RelaxEnding::Static) continue;
     const RowsTable rows = readRowsCsv(r.dir / "rows.csv");
-    profile.add(rows.layer, rows.X, rows.values);
+    profile.add(rows.layer, rows.site, rows.X, rows.values);
     minima += r.minimumVerified == true ? 1 : 0;
   }
   writeFileAtomically(folder.staging() / "ensemble_rows.csv", [&](std::ostream& stream) {

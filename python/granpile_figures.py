@@ -194,23 +194,12 @@ def draw_arches(ax, run):
 
 
 def matched_to(run, reference):
-    """For each grain of `run`, the grain of `reference` in the same layer nearest in x (-1 for
-    none within half a diameter): the same lattice site, where vacancies shift the indices."""
-    p, q = run.particles, reference.particles
-    match = np.full(len(p["x"]), -1)
-    for m in np.unique(p["layer"]):
-        mine = np.flatnonzero(p["layer"] == m)
-        theirs = np.flatnonzero(q["layer"] == m)
-        if not len(theirs):
-            continue
-        order = theirs[np.argsort(q["x"][theirs])]
-        at = np.clip(np.searchsorted(q["x"][order], p["x"][mine]), 1, len(order) - 1)
-        left, right = order[at - 1], order[at]
-        nearest = np.where(np.abs(q["x"][left] - p["x"][mine]) <= np.abs(q["x"][right] - p["x"][mine]),
-                           left, right) if len(order) > 1 else np.full(len(mine), order[0])
-        close = np.abs(q["x"][nearest] - p["x"][mine]) < 0.5 * run.diameter
-        match[mine[close]] = nearest[close]
-    return match
+    """For each grain of `run`, the grain of `reference` on the same lattice site (rows.csv's
+    row and index, which skip a vacancy's site), or -1 where `reference` has none there."""
+    site = {(m, k): i for i, (m, k) in
+            enumerate(zip(reference.rows["row"].astype(int), reference.rows["index"].astype(int)))}
+    return np.array([site.get((m, k), -1) for m, k in
+                     zip(run.rows["row"].astype(int), run.rows["index"].astype(int))])
 
 
 def draw_delta_field(fig, ax, run, reference):

@@ -6,17 +6,19 @@
 
 namespace granpile {
 
-void EnsembleProfile::add(std::span<const std::int32_t> layers, std::span<const double> X,
-                          std::span<const EnsembleValues> values) {
+void EnsembleProfile::add(std::span<const std::int32_t> layers, std::span<const std::int32_t> sites,
+                          std::span<const double> X, std::span<const EnsembleValues> values) {
   const std::size_t grains = layers.size();
   if (count_ == 0) {
     layer_.assign(layers.begin(), layers.end());
+    site_.assign(sites.begin(), sites.end());
     meanX_.assign(grains, 0.0);
     mean_.assign(grains, {});
     squares_.assign(grains, {});
   }
-  if (grains != layer_.size() || X.size() != grains || values.size() != grains ||
-      !std::equal(layer_.begin(), layer_.end(), layers.begin())) {
+  if (grains != layer_.size() || sites.size() != grains || X.size() != grains ||
+      values.size() != grains || !std::equal(layer_.begin(), layer_.end(), layers.begin()) ||
+      !std::equal(site_.begin(), site_.end(), sites.begin())) {
     throw std::invalid_argument("a realisation with other grains than the ensemble's");
   }
   ++count_;

@@ -35,13 +35,12 @@ void writeContactsCsv(TextStream& out, std::span<const Contact> contacts) {
 void writeRowsCsv(TextStream& out, const ParticleStore& p, const PileAnalysis& a) {
   auto it = out.it();
   fmt::format_to(it, "row,index,x,X,Sxx,Szz,Sxz,Szx,Smax,Smin,phi_deg,angle\n");
-  int index = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {
-    index = (i > 0 && p.layer[i] == p.layer[i - 1]) ? index + 1 : 0;
     const Stress2& s = a.stress[i];
     const PrincipalStress& q = a.principal[i];
-    fmt::format_to(it, "{},{},{},{},{},{},{},{},{},{},{},{}\n", p.layer[i], index, p.position[i].x,
-                   a.X[i], s.xx, s.zz, s.xz, s.zx, q.max, q.min, q.phiDeg, p.angle[i]);
+    fmt::format_to(it, "{},{},{},{},{},{},{},{},{},{},{},{}\n", p.layer[i], p.site[i],
+                   p.position[i].x, a.X[i], s.xx, s.zz, s.xz, s.zx, q.max, q.min, q.phiDeg,
+                   p.angle[i]);
     out.pass();
   }
 }
@@ -51,10 +50,8 @@ void writeEnsembleRowsCsv(TextStream& out, const EnsembleProfile& e) {
   fmt::format_to(it, "row,index,X");
   for (const char* q : kEnsembleQuantities) fmt::format_to(it, ",{0}_mean,{0}_sd,{0}_se", q);
   fmt::format_to(it, "\n");
-  int index = 0;
   for (std::size_t i = 0; i < e.grains(); ++i) {
-    index = (i > 0 && e.layer(i) == e.layer(i - 1)) ? index + 1 : 0;
-    fmt::format_to(it, "{},{},{}", e.layer(i), index, e.meanX(i));
+    fmt::format_to(it, "{},{},{}", e.layer(i), e.site(i), e.meanX(i));
     for (std::size_t q = 0; q < kEnsembleQuantities.size(); ++q) {
       const EnsembleStat s = e.stat(i, q);
       fmt::format_to(it, ",{},{},{}", s.mean, s.sd, s.se);

@@ -49,6 +49,7 @@ RowsTable readRowsCsv(const std::filesystem::path& path) {
       throw InputError(fmt::format("{}:{}: not {} numbers", path.string(), number, kColumns));
     }
     table.layer.push_back(static_cast<std::int32_t>(v[0]));
+    table.site.push_back(static_cast<std::int32_t>(v[1]));
     table.X.push_back(v[3]);
     table.values.push_back({v[4], v[5], v[6], v[7], v[8], v[9], v[10]});
   }

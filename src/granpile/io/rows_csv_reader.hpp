@@ -13,6 +13,7 @@ namespace granpile {
 /// The grains of one rows.csv, in its order.
 struct RowsTable {
   std::vector<std::int32_t> layer;
+  std::vector<std::int32_t> site;  ///< the lattice index in the row
   std::vector<double> X;
   std::vector<EnsembleValues> values;  ///< Sxx, Szz, Sxz, Szx, Smax, Smin, phi_deg
 };

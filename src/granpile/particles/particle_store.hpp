@@ -36,7 +36,10 @@ struct ParticleStore {
   std::vector<double> invInertia;         ///< 1/(kg m^2); 0 for immobile particles
   std::vector<std::uint32_t> shapeIndex;  ///< index into `shapes`, or kDisk
   std::vector<std::int32_t> layer;        ///< pile layer M (0 = fixed bottom row)
-  std::vector<ConvexPolygon> shapes;      ///< the polygon shapes in use
+  /// The lattice site within the layer, from the left from 0: a vacancy's site is skipped, so
+  /// the grains of a holed pile keep the intact pile's numbers.
+  std::vector<std::int32_t> site;
+  std::vector<ConvexPolygon> shapes;  ///< the polygon shapes in use
 
   /// Number of particles.
   std::size_t size() const { return position.size(); }
@@ -63,16 +66,20 @@ struct ParticleStore {
     invInertia.reserve(n);
     shapeIndex.reserve(n);
     layer.reserve(n);
+    site.reserve(n);
   }
-  /// Appends a disk at rest; `fixed` makes it immobile.
-  void add(Vec2 pos, double r, double m, bool fixed, std::int32_t layerIndex) {
-    append(pos, 0.0, r, m, 0.5 * m * r * r, fixed, kDisk, layerIndex);
+  /// Appends a disk at rest; `fixed` makes it immobile. `siteIndex` -1: the site after the
+  /// last particle's when that is in the same layer, else 0.
+  void add(Vec2 pos, double r, double m, bool fixed, std::int32_t layerIndex,
+           std::int32_t siteIndex = -1) {
+    append(pos, 0.0, r, m, 0.5 * m * r * r, fixed, kDisk, layerIndex, siteIndex);
   }
   /// Appends polygon `shapes[shape]` at rest, turned by `turn` (rad).
   void addPolygon(Vec2 pos, double turn, std::uint32_t shape, double m, bool fixed,
-                  std::int32_t layerIndex) {
+                  std::int32_t layerIndex, std::int32_t siteIndex = -1) {
     const ConvexPolygon& s = shapes[shape];
-    append(pos, turn, s.circumradius(), m, m * s.inertiaPerMass(), fixed, shape, layerIndex);
+    append(pos, turn, s.circumradius(), m, m * s.inertiaPerMass(), fixed, shape, layerIndex,
+           siteIndex);
   }
   /// Gives disk `i` another radius and mass (its moment of inertia follows; a fixed disk stays
   /// fixed).
@@ -87,7 +94,9 @@ struct ParticleStore {
 
  private:
   void append(Vec2 pos, double turn, double r, double m, double momentOfInertia, bool fixed,
-              std::uint32_t shape, std::int32_t layerIndex) {
+              std::uint32_t shape, std::int32_t layerIndex, std::int32_t siteIndex) {
+    if (siteIndex < 0)
+      siteIndex = !layer.empty() && layer.back() == layerIndex ? site.back() + 1 : 0;
     position.push_back(pos);
     angle.push_back(turn);
     velocity.push_back({});
@@ -101,6 +110,7 @@ struct ParticleStore {
     invInertia.push_back(fixed ? 0.0 : 1.0 / momentOfInertia);
     shapeIndex.push_back(shape);
     layer.push_back(layerIndex);
+    site.push_back(siteIndex);
   }
 };
 

@@ -137,15 +137,15 @@ ParticleStore buildPile30(const Pile30Spec& spec) {
   ParticleStore p;
   p.reserve(static_cast<std::size_t>(pileParticleCount(spec.bottomCount)));
   if (shape) p.shapes.push_back(*shape);
-  const auto add = [&](Vec2 at, bool fixed, int layer) {
+  const auto add = [&](Vec2 at, bool fixed, int layer, int site) {
     if (shape) {
-      p.addPolygon(at, spec.polygon->angle, 0, mass, fixed, layer);
+      p.addPolygon(at, spec.polygon->angle, 0, mass, fixed, layer, site);
     } else {
-      p.add(at, radius, mass, fixed, layer);
+      p.add(at, radius, mass, fixed, layer, site);
     }
   };
   for (int k = 0; k < spec.bottomCount; ++k)
-    add({rowX(k, spec.bottomCount, spec.bottomSpacing), 0.0}, true, 0);
+    add({rowX(k, spec.bottomCount, spec.bottomSpacing), 0.0}, true, 0, k);
   for (int m = 1; m < layers; ++m) {
     const int count = spec.bottomCount - 3 * m;
     const double z = first + (m - 1) * rise;
@@ -154,7 +154,7 @@ ParticleStore buildPile30(const Pile30Spec& spec) {
       if (std::find(spec.vacancies.begin(), spec.vacancies.end(), site) != spec.vacancies.end()) {
         continue;
       }
-      add({rowX(k, count, spec.diameter), z}, false, m);
+      add({rowX(k, count, spec.diameter), z}, false, m, k);
     }
   }
   return p;
