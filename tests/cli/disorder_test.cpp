@@ -115,6 +115,14 @@ TEST_F(Disorder, AVacancyTakesExactlyOneGrainsWeightOffTheBottom) {
   const double loadFull = a["bottom_load_over_weight"].get<double>() * a["n_mobile"].get<double>();
   const double loadHoled = b["bottom_load_over_weight"].get<double>() * b["n_mobile"].get<double>();
   EXPECT_NEAR(loadFull - loadHoled, 1.0, 1e-4);
+  // rows.csv numbers the grains by lattice site: row 2 of the holed pile skips site 3.
+  const std::string rows = readFile(dir_ / "holed/rows.csv");
+  const std::vector<double> row = column(rows, "row"), index = column(rows, "index");
+  std::vector<double> sites;
+  for (std::size_t i = 0; i < row.size(); ++i) {
+    if (row[i] == 2) sites.push_back(index[i]);
+  }
+  EXPECT_EQ(sites, (std::vector<double>{0, 1, 2, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13}));
 }
 
 TEST_F(Disorder, AGrowRunCutShortResumesAtItsStageBitForBit) {
