@@ -2,7 +2,7 @@
 JOBS ?= 2
 GRANPILE = build/release/app/granpile
 
-.PHONY: all build test reproduce bench fuzz fuzz-smoke format format-check clean
+.PHONY: all build test reproduce reproduce-disorder bench fuzz fuzz-smoke format format-check clean
 
 all: build
 
@@ -24,6 +24,10 @@ test: format-check build
 # The paper's piles (L = 100, e = 0 and e = 1/2), their figures and report in results/paper/.
 reproduce: build
 	$(GRANPILE) reproduce --out results/paper
+
+# Luding's disorder ensembles and vacancies on the L = 100 pile, in results/disorder/.
+reproduce-disorder: build
+	$(GRANPILE) reproduce --disorder --out results/disorder
 
 bench:
 	cmake --preset bench

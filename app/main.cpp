@@ -19,6 +19,7 @@
 #include "granpile/scenario/scenario_schema.hpp"
 #include "progress.hpp"
 #include "python_runner.hpp"
+#include "reproduce_disorder.hpp"
 #include "run_command.hpp"
 
 namespace {
@@ -120,17 +121,27 @@ CLI::App* addEnsembleCommand(CLI::App& app, EnsembleOptions& options) {
 }
 
 struct ReproduceOptions {
-  std::string out = "results/paper";
-  std::string scenarios = GRANPILE_SOURCE_DIR "/scenarios/paper";
+  std::string out;        ///< default: results/paper, or results/disorder
+  std::string scenarios;  ///< default: the shipped scenarios/paper, or scenarios/disorder
+  bool disorder = false;
+  long realisations = 40;
 };
 
 CLI::App* addReproduceCommand(CLI::App& app, ReproduceOptions& options) {
   CLI::App* reproduce =
       app.add_subcommand("reproduce", "run the paper's piles and draw its figures and a report");
-  reproduce->add_option("--out", options.out, "output folder")->capture_default_str();
+  reproduce->add_option("--out", options.out,
+                        "output folder (default results/paper, with --disorder results/disorder)");
+  reproduce->add_option("--scenarios", options.scenarios,
+                        "folder with linear.toml, hertz.toml and polygon.toml (with --disorder: "
+                        "linear.toml and hertz.toml; default: the shipped scenarios/paper or "
+                        "scenarios/disorder)");
+  reproduce->add_flag("--disorder", options.disorder,
+                      "Luding's disorder and vacancy set-up instead of the paper's piles");
   reproduce
-      ->add_option("--scenarios", options.scenarios,
-                   "folder with linear.toml, hertz.toml and polygon.toml")
+      ->add_option("--realisations", options.realisations,
+                   "with --disorder: realisations per ensemble")
+      ->check(CLI::Range(1L, 100000L))
       ->capture_default_str();
   return reproduce;
 }
@@ -167,6 +178,15 @@ int plotCommand(const PlotOptions& o) {
 
 }  // namespace
 
+int runReproduce(const ReproduceOptions& o) {
+  const std::string set = o.disorder ? "disorder" : "paper";
+  const std::string out = o.out.empty() ? "results/" + set : o.out;
+  const std::string scenarios =
+      o.scenarios.empty() ? std::string(GRANPILE_SOURCE_DIR) + "/scenarios/" + set : o.scenarios;
+  if (o.disorder) return reproduceDisorderCommand(out, scenarios, o.realisations);
+  return reproduceCommand(out, scenarios);
+}
+
 int main(int argc, char** argv) {
   setUpProcess();
   CLI::App app{"granpile: static granular piles in 2D by discrete-element simulation"};
@@ -190,7 +210,7 @@ int main(int argc, char** argv) {
     catchStopSignals();
     if (*run) return runCommand(runOptions);
     if (*ensemble) return ensembleCommand(ensembleOptions);
-    if (*reproduce) return reproduceCommand(reproduceOptions.out, reproduceOptions.scenarios);
+    if (*reproduce) return runReproduce(reproduceOptions);
     return plotCommand(plotOptions);
   } catch (const InputError& e) {
     fmt::print(stderr, "granpile: error: {}\n", printable(e.what()));

@@ -210,6 +210,11 @@ int runCommand(const RunOptions& o) {
                      o.progressEvery);
 }
 
+int runAnew(RunPlan plan, const fs::path& dir) {
+  OutputFolder folder(dir, true);
+  return runAndWrite(std::move(plan), folder, {});
+}
+
 int reproduceCommand(const fs::path& out, const std::string& scenarioDir) {
   // Plan every run first: a bad scenario stops before anything is written.
   std::vector<RunPlan> plans;
@@ -220,8 +225,7 @@ int reproduceCommand(const fs::path& out, const std::string& scenarioDir) {
   fs::create_directories(out, ec);
   int worst = 0;
   for (std::size_t k = 0; k < plans.size(); ++k) {
-    OutputFolder folder(out / kPaperRuns[k], true);  // the paper's runs are made anew each time
-    worst = std::max(worst, runAndWrite(std::move(plans[k]), folder, {}));
+    worst = std::max(worst, runAnew(std::move(plans[k]), out / kPaperRuns[k]));
     if (stopSignal() != 0) return worst;
   }
   fmt::print(stderr, "granpile: drawing the figures and the report\n");

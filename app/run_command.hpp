@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "granpile/scenario/run_plan.hpp"
+
 namespace granpile {
 
 /// The options of `granpile run`.
@@ -23,6 +25,10 @@ struct RunOptions {
 
 /// Runs one scenario (or resumes a checkpoint) into `o.out`; returns the exit status.
 int runCommand(const RunOptions& o);
+
+/// Runs a planned scenario into `dir`, made anew (a reproduction's runs); returns the exit
+/// status.
+int runAnew(RunPlan plan, const std::filesystem::path& dir);
 
 /// Runs the paper's piles (`scenarioDir`'s linear, hertz and polygon scenarios) into `out` and
 /// draws their figures and report; returns the worst exit status.

@@ -61,7 +61,7 @@ def draw_contact_network(ax, run, side=None, color="k"):
     elif side == "right":
         fixed &= p["x"] >= xc
     ax.add_collection(PatchCollection(grain_patches(run, np.flatnonzero(fixed)),
-                                      facecolor=FIXED_COLOR, edgecolor="none", label="fixed row"))
+                                      facecolor=FIXED_COLOR, edgecolor="none"))
     ax.set_aspect("equal")
     ax.autoscale_view()
     ax.set_xlabel("x / d0")

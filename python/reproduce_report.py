@@ -6,8 +6,6 @@ and SVG), report.md and report.html (self-contained: images embedded).
 """
 
 import argparse
-import base64
-import html
 import os
 import sys
 
@@ -17,6 +15,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 import granpile_figures as figures  # noqa: E402
+import granpile_report as report  # noqa: E402
 from granpile_run import Run, RunFolderError  # noqa: E402
 
 FORMATS = ("png", "svg")
@@ -146,45 +145,22 @@ def paragraphs(runs):
     }
 
 
-def image_tag(path):
-    with open(path, "rb") as f:
-        data = base64.b64encode(f.read()).decode("ascii")
-    return f'<img alt="{html.escape(os.path.basename(path))}" src="data:image/png;base64,{data}">'
-
-
 def write_reports(runs, out, figure_paths):
-    rows = table(runs)
+    """report.md and report.html: the runs, the table, and each figure with its reading."""
     text = paragraphs(runs)
-    scen = "\n".join(f"- {r.label}: `{r.summary['scenario']['source']}`, "
-                     f"L = {r.summary['scenario']['pile']['L']}, "
-                     f"d0 = {r.summary['scenario']['pile']['d0']} m, "
-                     f"max_overlap = {r.summary['scenario']['contact']['max_overlap']} d0"
-                     for r in runs)
-    md = ["# Reproduction of Luding & Matuttis, frictionless 30° piles", "",
-          "Runs (granpile " + runs[0].summary["version"] + "):", "", scen, "",
-          "| " + " | ".join(rows[0]) + " |", "|" + "---|" * len(rows[0])]
-    md += ["| " + " | ".join(r) + " |" for r in rows[1:]]
-    body = [f"<h1>Reproduction of Luding &amp; Matuttis, frictionless 30° piles</h1>",
-            "<p>Runs (granpile " + html.escape(runs[0].summary["version"]) + "):</p><ul>"]
-    body += [f"<li>{html.escape(line[2:])}</li>" for line in scen.splitlines()]
-    body += ["</ul><table><tr>" + "".join(f"<th>{html.escape(c)}</th>" for c in rows[0]) + "</tr>"]
-    body += ["<tr>" + "".join(f"<td>{html.escape(c)}</td>" for c in r) + "</tr>" for r in rows[1:]]
-    body += ["</table>"]
+    scen = [f"{r.label}: `{r.summary['scenario']['source']}`, "
+            f"L = {r.summary['scenario']['pile']['L']}, "
+            f"d0 = {r.summary['scenario']['pile']['d0']} m, "
+            f"max_overlap = {r.summary['scenario']['contact']['max_overlap']} d0" for r in runs]
+    sections = [{"heading": f"Runs (granpile {runs[0].summary['version']})", "text": scen,
+                 "table": table(runs)}]
     for key, title in (("fig1", "Figure 1: contact network"),
                        ("fig2", "Figure 2: stress components of row 1"),
                        ("fig3", "Figure 3: principal axes of row 1"),
                        ("fig4", "Figure 4: stress field")):
-        png = figure_paths[key][0]
-        md += ["", f"## {title}", "", f"![{title}]({os.path.basename(png)})", "", text[key]]
-        body += [f"<h2>{html.escape(title)}</h2>", image_tag(png), f"<p>{html.escape(text[key])}</p>"]
-    with open(os.path.join(out, "report.md"), "w", encoding="utf-8") as f:
-        f.write("\n".join(md) + "\n")
-    style = ("body{font-family:sans-serif;max-width:1100px;margin:auto}img{max-width:100%}"
-             "table{border-collapse:collapse}td,th{border:1px solid #999;padding:2px 8px}")
-    with open(os.path.join(out, "report.html"), "w", encoding="utf-8") as f:
-        f.write(f"<!DOCTYPE html><html><head><meta charset=\"utf-8\"><title>granpile reproduction"
-                f"</title><style>{style}</style></head><body>\n" + "\n".join(body) +
-                "\n</body></html>\n")
+        sections.append({"heading": title, "figure": figure_paths[key][0], "text": [text[key]]})
+    report.write(out, "report", "Reproduction of Luding & Matuttis, frictionless 30° piles",
+                 sections)
 
 
 def main(argv):

@@ -263,6 +263,43 @@ class Vacancies(unittest.TestCase):
         self.assertEqual(len(missing), 1)
         self.assertEqual(int(a.particles["layer"][missing[0]]), 3)
 
+        # The site lost is the vacancy's: row 3, site 4.
+        self.assertEqual(int(a.rows["index"][missing[0]]), 4)
+
+
+class DisorderReport(unittest.TestCase):
+    """granpile reproduce --disorder on the L = 30 pile with 3 realisations per ensemble: its
+    figures, and a report whose numbers obey the sum rule (a hole takes exactly one grain's
+    weight off row 1)."""
+
+    def test_reproduce_disorder_writes_the_figures_and_report(self):
+        tmp = tempfile.mkdtemp(prefix="granpile_py_")
+        self.addCleanup(shutil.rmtree, tmp)
+        shipped = os.path.join(SCRIPT_DIR, "..", "scenarios", "disorder")
+        for law in ("linear", "hertz"):
+            with open(os.path.join(shipped, f"{law}.toml"), encoding="utf-8") as f:
+                text = f.read().replace("L = 100", "L = 30")
+            with open(os.path.join(tmp, f"{law}.toml"), "w", encoding="utf-8") as f:
+                f.write(text)
+        out = os.path.join(tmp, "out")
+        result = granpile("reproduce", "--disorder", "--scenarios", tmp, "--out", out,
+                          "--realisations", "3")
+        self.assertEqual(result.returncode, 0, result.stderr)
+        for stem, size in (("disorder_row1", (14, 4.2)), ("disorder_realisations", (8, 4.5)),
+                           ("disorder_network", (12, 5)), ("vacancy_row1", (13, 4.2)),
+                           ("vacancy_field", (12, 5))):
+            SmallRuns.assertPicture(self, os.path.join(out, stem + ".png"), *size)
+        with open(os.path.join(out, "report-disorder.html"), encoding="utf-8") as f:
+            self.assertEqual(f.read().count("data:image/png;base64,"), 5)
+        with open(os.path.join(out, "report-disorder.md"), encoding="utf-8") as f:
+            report = f.read()
+        self.assertIn("C ± bootstrap s.e.", report)
+        vacancy_rows = [line for line in report.splitlines()
+                        if line.startswith("| linear |") or line.startswith("| hertz |")]
+        self.assertEqual(len(vacancy_rows), 6)
+        for line in vacancy_rows:
+            self.assertEqual(line.split("|")[6].strip(), "-1.000", line)
+
 
 if __name__ == "__main__":
     unittest.main()
