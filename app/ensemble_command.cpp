@@ -54,7 +54,7 @@ Realisation runRealisation(const EnsembleOptions& o, long seed, const fs::path& 
       return stopSignal() == 0;
     });
     fs::create_directory(dir);
-    writeRunOutputs(dir, out, o.keepAll ? RunFiles::All : RunFiles::RowsAndSummary);
+    writeRunOutputs(dir, out, o.keep == "all" ? RunFiles::All : RunFiles::RowsAndSummary);
     r.ending = out.relax.ending;
     r.reason = out.relax.reason;
     r.minimumVerified = out.relax.minimumVerified;

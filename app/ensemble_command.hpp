@@ -13,10 +13,11 @@ struct EnsembleOptions {
   std::string out;
   std::vector<std::string> overrides;
   long realisations = 0;
-  long seed = 1;         ///< the first realisation's disorder.seed
-  bool keepAll = false;  ///< each realisation's full outputs, not only rows.csv and summary.json
-  int threads = 0;       ///< 0: OpenMP's default
-  bool force = false;    ///< replace an earlier ensemble in the output folder
+  long seed = 1;              ///< the first realisation's disorder.seed
+  std::string keep = "rows";  ///< "all": each realisation's full outputs, not only rows.csv and
+                              ///< summary.json
+  int threads = 0;            ///< 0: OpenMP's default
+  bool force = false;         ///< replace an earlier ensemble in the output folder
   /// Instead of running: run folders of single realisations (`granpile run --set
   /// disorder.seed=k`) to combine.
   std::vector<std::string> merge;

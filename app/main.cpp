@@ -112,8 +112,12 @@ CLI::App* addEnsembleCommand(CLI::App& app, EnsembleOptions& options) {
       ->check(CLI::Range(0L, 9007199254740992L));
   ensemble->add_option("--set", options.overrides, "override a scenario key")
       ->allow_extra_args(false);
-  ensemble->add_flag("--keep-all", options.keepAll,
-                     "keep every realisation's full outputs (default: rows.csv, summary.json)");
+  ensemble
+      ->add_option("--keep", options.keep,
+                   "what each realisation keeps: rows (rows.csv and summary.json) or all (every "
+                   "output of a run)")
+      ->check(CLI::IsMember({"rows", "all"}))
+      ->capture_default_str();
   ensemble->add_option("--threads", options.threads, "realisations run at once (default: cores)")
       ->check(CLI::Range(1L, kMaxThreadsPerLevel));
   ensemble->add_flag("--force", options.force, "replace an earlier run in the output folder");

@@ -49,7 +49,7 @@ def draw(args):
     written += figures.save(fig, os.path.join(out, f"ensemble_realisations_row{m}"))
 
     first = os.path.join(args.run_dir, f"realisation-{ens.seeds[0]}")
-    if os.path.isfile(os.path.join(first, "contacts.csv")):  # kept with --keep-all
+    if os.path.isfile(os.path.join(first, "contacts.csv")):  # kept with --keep all
         run = Run(first)
         fig, ax = plt.subplots(figsize=(10, 5), layout="constrained")
         figures.draw_contact_network(ax, run)
