@@ -151,8 +151,9 @@ std::set<std::string> closedPairs(const std::string& contactsCsv) {
 }
 
 // MD, FIRE and Newton find one static state of a grown disordered pile and of a pile whose
-// grains above two holes in row 1 fall in (Newton sets those falling grains' steps apart): the
-// same closed contacts, every stress within 1e-4 of the peak S_zz, each at a verified minimum.
+// grains above two holes in row 1 fall in (Newton sets those falling grains' steps apart; under
+// the linear and the Hertz law): the same closed contacts, every stress within 1e-4 of the peak
+// S_zz, each at a verified minimum.
 TEST_F(Disorder, MdFireAndNewtonReachOneStaticMinimum) {
   const std::string tight = "[relax]\nresidual = 1e-6\n";
   const struct {
@@ -161,6 +162,7 @@ TEST_F(Disorder, MdFireAndNewtonReachOneStaticMinimum) {
   } piles[] = {
       {"grown", "[pile]\nL = 20\n[disorder]\nsize = 0.0333333\nseed = 5\n" + tight},
       {"holed", "[pile]\nL = 20\nvacancies = [[1, 5], [1, 6]]\n" + tight},
+      {"holed-hertz", "[pile]\nL = 20\nvacancies = [[1, 5], [1, 6]]\n[contact]\ne = 0.5\n" + tight},
   };
   for (const auto& pile : piles) {
     const fs::path scenario = write(std::string(pile.name) + ".toml", pile.scenario);
