@@ -106,6 +106,44 @@ std::vector<Realisation> gatherRuns(const std::vector<Realisation>& mine, const 
   return all;
 }
 
+// The root checks and opens the output folder into `folder` and tells every rank where it
+// stages; where the root refuses the folder it throws why, and the others get nothing.
+std::optional<fs::path> openOutput(const EnsembleOptions& o, const Ranks& ranks,
+                                   std::optional<OutputFolder>& folder) {
+  std::string opened;
+  if (ranks.isRoot()) {
+    try {
+      folder.emplace(o.out, o.force, std::vector<fs::path>{o.scenario});
+      opened = "staging:" + folder->staging().string();
+    } catch (const InputError& e) {
+      ranks.broadcast("error:" + std::string(e.what()));
+      throw;
+    }
+  }
+  opened = ranks.broadcast(opened);
+  if (opened.rfind("error:", 0) == 0) return std::nullopt;
+  return fs::path(opened.substr(opened.find(':') + 1));
+}
+
+// The root writes the ensemble; every rank gets its exit status. Where the root fails it
+// throws why, and the others get kExitInternal.
+int writeOnRoot(OutputFolder* folder, const std::vector<Realisation>& runs,
+                const ScenarioSpec& first, double seconds, const Ranks& ranks) {
+  std::string status = std::to_string(kExitInternal);
+  if (ranks.isRoot()) {
+    try {
+      nlohmann::json scenario = scenarioJson(first);
+      scenario["disorder"]["seed"] = nullptr;  // the realisations' seeds are listed apart
+      writeEnsemble(*folder, runs, scenario, seconds, ranks.size());
+      status = std::to_string(statusOf(runs));
+    } catch (...) {
+      ranks.broadcast(status);
+      throw;
+    }
+  }
+  return std::stoi(ranks.broadcast(status));
+}
+
 }  // namespace
 
 int ensembleCommand(const EnsembleOptions& o) {
@@ -121,49 +159,25 @@ int ensembleCommand(const EnsembleOptions& o) {
     throw InputError("give a SCENARIO and --realisations N, or --merge RUN_DIR...");
   }
   if (o.threads > 0) omp_set_num_threads(o.threads);
-  // The first realisation's plan checks the scenario before anything is written, on every rank
-  // alike; the root alone checks and opens the output folder, and tells the others where it is.
+  // The first realisation's plan checks the scenario before anything is written, on every rank.
   const ScenarioSpec first = withSeed(o, o.seed);
   resolveRun(first);
   std::optional<OutputFolder> folder;
-  std::string opened;
+  const std::optional<fs::path> staging = openOutput(o, ranks, folder);
+  if (!staging) return kExitInput;  // the root said why
   if (ranks.isRoot()) {
-    try {
-      folder.emplace(o.out, o.force, std::vector<fs::path>{o.scenario});
-      opened = "staging:" + folder->staging().string();
-    } catch (const InputError& e) {
-      opened = "error:" + std::string(e.what());
-      ranks.broadcast(opened);
-      throw;
-    }
     fmt::print(stderr,
                "granpile: {} realisations of {} (seeds {} to {}) on {} rank{} of {} threads "
                "into {}\n",
                o.realisations, first.name, o.seed, o.seed + o.realisations - 1, ranks.size(),
                ranks.size() > 1 ? "s" : "", omp_get_max_threads(), folder->path().string());
   }
-  opened = ranks.broadcast(opened);
-  if (opened.rfind("error:", 0) == 0) return kExitInput;  // the root said why
-  const fs::path staging = opened.substr(opened.find(':') + 1);
   const auto start = std::chrono::steady_clock::now();
-  const std::vector<Realisation> mine = runShare(o, ranks, staging);
-  const std::vector<Realisation> runs = gatherRuns(mine, ranks, staging, o);
-  // The root writes the ensemble and tells the others the exit status (or that it failed).
-  std::string status = "1";
-  if (ranks.isRoot()) {
-    try {
-      const double seconds =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      nlohmann::json scenario = scenarioJson(first);
-      scenario["disorder"]["seed"] = nullptr;  // the realisations' seeds are listed apart
-      writeEnsemble(*folder, runs, scenario, seconds, ranks.size());
-      status = std::to_string(statusOf(runs));
-    } catch (...) {
-      ranks.broadcast(status);
-      throw;
-    }
-  }
-  return std::stoi(ranks.broadcast(status));
+  const std::vector<Realisation> runs =
+      gatherRuns(runShare(o, ranks, *staging), ranks, *staging, o);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return writeOnRoot(folder ? &*folder : nullptr, runs, first, seconds, ranks);
 }
 
 }  // namespace granpile

@@ -18,20 +18,13 @@ import numpy as np  # noqa: E402
 
 import granpile_figures as figures  # noqa: E402
 import granpile_report as report  # noqa: E402
-from granpile_ensemble import Ensemble  # noqa: E402
+from granpile_ensemble import Ensemble, centre_contrast  # noqa: E402
 from granpile_run import Run, RunFolderError  # noqa: E402
 
 SIZES = [("r2_3000", "2/3000"), ("r2_300", "2/300"), ("r1_30", "1/30")]
 FROM_RIGHT = [3, 5, 7]
 LAWS = ["linear", "hertz"]
 VACANCY_ROW = 7
-
-
-def contrast_of(x, szz):
-    """C = mean S_zz over |X - 1/2| < 0.05 over mean S_zz over 0.1 <= |X - 1/2| < 0.2."""
-    centre = np.abs(x - 0.5) < 0.05
-    flank = (np.abs(x - 0.5) >= 0.1) & (np.abs(x - 0.5) < 0.2)
-    return szz[centre].mean() / szz[flank].mean()
 
 
 def shape_of(c, error):
@@ -96,14 +89,14 @@ def vacancy_numbers(run, intact):
     towards the centre (site k + d in row 7 - d) and towards the right edge (k + 2d)."""
     k = run.summary["scenario"]["pile"]["vacancies"][0][1]
     mine, theirs = site_values(run), site_values(intact)
-    weight = {r: r.summary["n_mobile"] for r in (run, intact)}
     row1 = sorted(s for s in mine if s[0] == 1)
     delta = np.array([mine[s] - theirs[s] for s in row1])
-    x = {(int(m), int(j)): v for m, j, v in zip(run.rows["row"], run.rows["index"], run.rows["X"])}
+    x = site_values(run, "X")
     lowest = int(np.argmin(delta))
-    # Row 1's S_zz dX in grain weights: S divides by the pile's weight (n_mobile grains), and
-    # dX = d0 / l = 1/L.
-    load = sum(mine[s] * weight[run] - theirs[s] * weight[intact] for s in row1) / \
+    # Row 1's S_zz dX in grain weights: S divides by the pile's weight (n_mobile equal grains),
+    # and dX = d0 / l = 1/L.
+    n, n_intact = run.summary["n_mobile"], intact.summary["n_mobile"]
+    load = sum(mine[s] * n - theirs[s] * n_intact for s in row1) / \
         run.summary["scenario"]["pile"]["L"]
     lines = {}
     for name, step in (("centre", 1), ("edge", 2)):
@@ -136,7 +129,7 @@ def vacancy_figures(vacancies, out):
 
 
 def ensemble_section(ensembles, mono, disordered, paths):
-    c0 = contrast_of(mono.row(1)["X"], mono.row(1)["Szz"])
+    c0 = centre_contrast(mono.row(1)["X"], mono.row(1)["Szz"])
     rows = [["r", "misfit / overlap", "static", "at a verified minimum", "C ± bootstrap s.e.",
              "shape", "wall time"]]
     rows.append(["0 (monodisperse)", "0", "1 of 1",

@@ -12,6 +12,14 @@ ENSEMBLE_COLUMNS = ["row", "index", "X"] + [f"{q}_{s}" for q in QUANTITIES
                                             for s in ("mean", "sd", "se")]
 
 
+def centre_contrast(x, szz):
+    """C = mean S_zz over |X - 1/2| < 0.05 over mean S_zz over 0.1 <= |X - 1/2| < 0.2: above 1 a
+    hump under the apex, below 1 a dip."""
+    centre = np.abs(x - 0.5) < 0.05
+    flank = (np.abs(x - 0.5) >= 0.1) & (np.abs(x - 0.5) < 0.2)
+    return szz[centre].mean() / szz[flank].mean()
+
+
 class Ensemble:
     """ensemble_rows.csv, ensemble_summary.json and the realisations' rows.csv."""
 
@@ -47,16 +55,13 @@ class Ensemble:
         return rows["X"][mask][order], rows[column][mask][order]
 
     def centre_contrast(self, m=1, resamples=1000):
-        """C = mean S_zz over |X - 1/2| < 0.05 over mean S_zz over 0.1 <= |X - 1/2| < 0.2 in
-        layer m, and its bootstrap standard error over the realisations."""
+        """centre_contrast of the realisations' mean S_zz in layer m, and its bootstrap standard
+        error over the realisations."""
         profiles = np.array([self.realisation_row(s, m)[1] for s in self.seeds])
         x = self.realisation_row(self.seeds[0], m)[0]
-        centre = np.abs(x - 0.5) < 0.05
-        flank = (np.abs(x - 0.5) >= 0.1) & (np.abs(x - 0.5) < 0.2)
 
         def contrast(sample):
-            mean = sample.mean(axis=0)
-            return mean[centre].mean() / mean[flank].mean()
+            return centre_contrast(x, sample.mean(axis=0))
 
         rng = np.random.default_rng(0)
         n = len(profiles)

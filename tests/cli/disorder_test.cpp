@@ -298,25 +298,25 @@ TEST_F(Disorder, AnEnsembleIsItsRealisationsAveraged) {
               0);
     singles += fmt::format(" {}", dir.string());
   }
-  const Invocation merged =
-      granpile(fmt::format("ensemble --merge{} --out {}", singles, (dir_ / "merged").string()));
+  // `granpile ensemble --merge` of the single runs and `extra` folder, into `out`.
+  const auto merge = [&](const std::string& extra, const char* out) {
+    return granpile(
+        fmt::format("ensemble --merge{}{} --out {}", singles, extra, (dir_ / out).string()));
+  };
+  const Invocation merged = merge("", "merged");
   ASSERT_EQ(merged.status, 0) << merged.stderrText;
   EXPECT_TRUE(readFile(dir_ / "merged/ensemble_rows.csv") ==
               readFile(dir_ / "1/ensemble_rows.csv"));
   EXPECT_EQ(nlohmann::json::parse(readFile(dir_ / "merged/ensemble_summary.json"))["seeds"],
             summary["seeds"]);
-  const Invocation twice =
-      granpile("ensemble --merge" + singles + " " + (dir_ / "single11").string() + " --out " +
-               (dir_ / "m2").string());
+  const Invocation twice = merge(" " + (dir_ / "single11").string(), "m2");
   EXPECT_EQ(twice.status, 2);
   EXPECT_THAT(twice.stderrText, testing::HasSubstr("the same disorder.seed 11"));
   ASSERT_EQ(granpile("run " + scenario.string() + " --set pile.L=21 --set disorder.seed=99 --out " +
                      (dir_ / "bigger").string())
                 .status,
             0);
-  const Invocation other =
-      granpile("ensemble --merge" + singles + " " + (dir_ / "bigger").string() + " --out " +
-               (dir_ / "m3").string());
+  const Invocation other = merge(" " + (dir_ / "bigger").string(), "m3");
   EXPECT_EQ(other.status, 2);
   EXPECT_THAT(other.stderrText, testing::HasSubstr("differs from that of"));
   EXPECT_FALSE(fs::exists(dir_ / "m2"));
@@ -328,9 +328,7 @@ TEST_F(Disorder, AnEnsembleIsItsRealisationsAveraged) {
                      (dir_ / "short").string())
                 .status,
             3);
-  const Invocation partial =
-      granpile("ensemble --merge" + singles + " " + (dir_ / "short").string() + " --out " +
-               (dir_ / "m4").string());
+  const Invocation partial = merge(" " + (dir_ / "short").string(), "m4");
   EXPECT_EQ(partial.status, 3);
   const auto failed = nlohmann::json::parse(readFile(dir_ / "m4/ensemble_summary.json"))["failed"];
   EXPECT_EQ(failed,

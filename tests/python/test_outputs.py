@@ -196,6 +196,13 @@ class SmallRuns(unittest.TestCase):
         self.assertEqual(result.stderr.count("\n"), 1, result.stderr)
 
 
+def granpile_ok(test, *args):
+    """Runs granpile and fails `test` unless it exits 0."""
+    result = granpile(*args)
+    test.assertEqual(result.returncode, 0, result.stderr)
+    return result
+
+
 def scratch_scenario(test, text):
     """A temporary folder, removed after `test`, holding pile.toml with `text`."""
     tmp = tempfile.mkdtemp(prefix="granpile_py_")
@@ -212,14 +219,10 @@ class Ensembles(unittest.TestCase):
     def test_plot_draws_the_ensemble_and_its_realisations(self):
         tmp, scenario = scratch_scenario(
             self, '[pile]\nL = 20\n[disorder]\nsize = 0.03\n[relax]\nmethod = "fire"\n')
-        ens = os.path.join(tmp, "ens")
-        result = granpile("ensemble", scenario, "--realisations", "5", "--out", ens)
-        self.assertEqual(result.returncode, 0, result.stderr)
-        mono = os.path.join(tmp, "mono")
-        result = granpile("run", scenario, "--set", "disorder.size=0", "--out", mono)
-        self.assertEqual(result.returncode, 0, result.stderr)
-        result = granpile("plot", ens, "--reference", mono)
-        self.assertEqual(result.returncode, 0, result.stderr)
+        ens, mono = os.path.join(tmp, "ens"), os.path.join(tmp, "mono")
+        granpile_ok(self, "ensemble", scenario, "--realisations", "5", "--out", ens)
+        granpile_ok(self, "run", scenario, "--set", "disorder.size=0", "--out", mono)
+        granpile_ok(self, "plot", ens, "--reference", mono)
         SmallRuns.assertPicture(self, os.path.join(ens, "ensemble_row1.png"), 8, 4.5)
         SmallRuns.assertPicture(self, os.path.join(ens, "ensemble_realisations_row1.png"), 8, 4.5)
 
@@ -243,11 +246,9 @@ class Vacancies(unittest.TestCase):
     def test_vacancy_shadow_and_unsupported_grains(self):
         tmp, scenario = scratch_scenario(self, '[pile]\nL = 20\n[relax]\nmethod = "fire"\n')
         intact, holed = os.path.join(tmp, "intact"), os.path.join(tmp, "holed")
-        self.assertEqual(granpile("run", scenario, "--out", intact).returncode, 0)
-        result = granpile("run", scenario, "--set", "pile.vacancies=[[3, 4]]", "--out", holed)
-        self.assertEqual(result.returncode, 0, result.stderr)
-        result = granpile("plot", holed, "--reference", intact)
-        self.assertEqual(result.returncode, 0, result.stderr)
+        granpile_ok(self, "run", scenario, "--out", intact)
+        granpile_ok(self, "run", scenario, "--set", "pile.vacancies=[[3, 4]]", "--out", holed)
+        granpile_ok(self, "plot", holed, "--reference", intact)
         SmallRuns.assertPicture(self, os.path.join(holed, "delta_Szz.png"), 10, 5)
         SmallRuns.assertPicture(self, os.path.join(holed, "arches.png"), 10, 5)
 
@@ -282,9 +283,8 @@ class DisorderReport(unittest.TestCase):
             with open(os.path.join(tmp, f"{law}.toml"), "w", encoding="utf-8") as f:
                 f.write(text)
         out = os.path.join(tmp, "out")
-        result = granpile("reproduce", "--disorder", "--scenarios", tmp, "--out", out,
-                          "--realisations", "3")
-        self.assertEqual(result.returncode, 0, result.stderr)
+        granpile_ok(self, "reproduce", "--disorder", "--scenarios", tmp, "--out", out,
+                    "--realisations", "3")
         for stem, size in (("disorder_row1", (14, 4.2)), ("disorder_realisations", (8, 4.5)),
                            ("disorder_network", (12, 5)), ("vacancy_row1", (13, 4.2)),
                            ("vacancy_field", (12, 5))):

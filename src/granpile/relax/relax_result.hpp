@@ -59,7 +59,7 @@ struct RelaxResult {
   std::string reason;                           ///< for Aborted: what went wrong, step and particle
   std::optional<NewtonReport> newton;  ///< Newton's own report; empty for the other methods
   /// At a static end of a disk pile with RelaxSettings::checkMinimum: whether the state is a
-  /// verified minimum of the energy; empty where it was not checked.
+  /// verified minimum of the energy (Newton's own check); empty where it was not checked.
   std::optional<bool> minimumVerified;
   bool converged() const { return ending == RelaxEnding::Static; }  ///< reached static state
 };

@@ -56,9 +56,9 @@ struct RelaxSettings {
   double abortOverlap = 0.1;  ///< abort: an overlap above this fraction of the diameter
   /// MD and FIRE abort: this many checks under full gravity without halving the least residual
   long abortStagnantChecks = 1000000;
-  /// Disk laws, at a static end: factorise the Hessian to check that the state is a minimum
-  /// (relax/minimum_check.hpp); Newton leaves a saddle and goes on. Off for the smaller piles
-  /// of a coarse start below pile L/2 (scenario/coarse_start.hpp).
+  /// Disk laws: check that a static end is a minimum of the energy. Newton does so itself and
+  /// leaves a saddle; for MD and FIRE the run does once at its end (Simulation::isAtMinimum).
+  /// Off for the smaller piles of a coarse start below pile L/2 (scenario/coarse_start.hpp).
   bool checkMinimum = true;
   MdSettings md;          ///< read by MD alone
   NewtonSettings newton;  ///< read by Newton alone

@@ -2,6 +2,7 @@
 /// Everything that evolves during a run: with the scenario it continues the run. Each method's
 /// part is its own; the neighbour list's is shared.
 
+#include <algorithm>
 #include <array>
 #include <limits>
 #include <variant>
@@ -54,7 +55,7 @@ struct RelaxProgress {
   long since(double maxResidual, double totalEnergy, double scale, long now) {
     const long byResidual = residual.since(maxResidual, now);
     const long byEnergy = energy.since(totalEnergy, scale, now);
-    return byResidual < byEnergy ? byResidual : byEnergy;
+    return std::min(byResidual, byEnergy);
   }
 };
 

@@ -4,8 +4,6 @@
 
 #include <algorithm>
 
-#include "granpile/relax/minimum_check.hpp"
-
 namespace granpile {
 
 RelaxResult SteppedRelaxer::relax(const CheckCallback& onCheck) {
@@ -30,9 +28,6 @@ RelaxResult SteppedRelaxer::relax(const CheckCallback& onCheck) {
     if (c.rampDone && calm(c) && c.maxResidual < settings_.residual &&
         c.maxTorqueResidual < settings_.residual) {
       result.ending = RelaxEnding::Static;
-      if (settings_.checkMinimum && !system_.rotates) {
-        result.minimumVerified = isEnergyMinimum(system_);
-      }
       return result;
     }
     if (last) {

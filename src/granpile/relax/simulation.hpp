@@ -3,8 +3,10 @@
 /// fire_relax.hpp, newton_relax.hpp) by RelaxSettings::method and hands the calls on to it.
 
 #include <memory>
+#include <optional>
 #include <vector>
 
+#include "granpile/relax/minimum_check.hpp"
 #include "granpile/relax/newton_relax.hpp"
 #include "granpile/relax/relaxer.hpp"
 
@@ -26,6 +28,12 @@ class Simulation {
   StateCheck check() { return relaxer_->check(); }
   /// Relaxes until static, aborted, stopped by `onCheck`, or the step limit.
   RelaxResult relax(const CheckCallback& onCheck = {}) { return relaxer_->relax(onCheck); }
+  /// Whether the current state is a minimum of the energy (relax/minimum_check.hpp); empty for
+  /// polygons, which have no Hessian.
+  std::optional<bool> isAtMinimum() const {
+    if (relaxer_->system().rotates) return std::nullopt;
+    return isEnergyMinimum(relaxer_->system());
+  }
   /// The closed contacts at the current state.
   std::vector<Contact> contacts() const { return relaxer_->system().contacts(); }
 

@@ -81,8 +81,8 @@ void derivePolygonContact(const ScenarioSpec& spec, const Pile30Spec& pile, doub
 }
 
 // Each key's own range was checked by the parser (scenario_schema.cpp); these checks involve
-// two or more keys.
-// The disorder's keys against each other and the pile; vacancies against the lattice.
+// two or more keys. The disorder's keys against each other and the pile; vacancies against the
+// lattice.
 void checkDisorder(const ScenarioSpec& s, const Checker& c) {
   const DisorderSection& d = s.disorder;
   const bool bidisperse = d.distribution == SizeDistribution::Bidisperse;
@@ -104,9 +104,6 @@ void checkDisorder(const ScenarioSpec& s, const Checker& c) {
   const bool disordered = isDisordered(d);
   if (disordered && s.pile.shape == PileShape::Polygon) {
     c.fail("disorder.size", "applies to disks only (pile.shape = \"disk\")");
-  }
-  if (s.analysis.volume == StressVolume::Voronoi && s.pile.shape == PileShape::Polygon) {
-    c.fail("analysis.volume", "= \"voronoi\" applies to disks only (pile.shape = \"disk\")");
   }
   const long layers = pileLayerCount(s.pile.bottomCount);
   for (std::size_t k = 0; k < s.pile.vacancies.size(); ++k) {
@@ -135,6 +132,9 @@ void checkConsistency(const ScenarioSpec& s, const Checker& c) {
                        2.0 * s.pile.diameter, *s.pile.bottomSpacing));
   }
   const bool polygons = s.pile.shape == PileShape::Polygon;
+  if (polygons && s.analysis.volume == StressVolume::Voronoi) {
+    c.fail("analysis.volume", "= \"voronoi\" applies to disks only (pile.shape = \"disk\")");
+  }
   if (polygons && s.contact.exponent != 1.0) {
     c.fail("contact.e", fmt::format("must be 1 (the overlap-area law) for pile.shape = "
                                     "\"polygon\" (got {})",

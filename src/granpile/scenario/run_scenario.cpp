@@ -33,6 +33,7 @@ void growTo(ParticleStore& particles, const RunPlan& plan, long stage) {
 
 // Relaxes, and for disorder.protocol = "grow" (Luding's sizes "changed slowly") goes on from
 // each static state to the next stage of the grains' sizes until the last, each relaxed in turn.
+// A static end that the method did not check (MD, FIRE) is checked to be a minimum, once.
 RelaxResult relaxStages(Simulation& sim, const RunPlan& plan, const CheckCallback& onCheck) {
   RelaxResult result = sim.relax(onCheck);
   while (!plan.growTo.empty() && result.ending == RelaxEnding::Static &&
@@ -41,6 +42,10 @@ RelaxResult relaxStages(Simulation& sim, const RunPlan& plan, const CheckCallbac
     growTo(sim.world().particles, plan, stage);
     sim.resized(stage);
     result = sim.relax(onCheck);
+  }
+  if (result.ending == RelaxEnding::Static && plan.settings.checkMinimum &&
+      !result.minimumVerified) {
+    result.minimumVerified = sim.isAtMinimum();
   }
   return result;
 }
