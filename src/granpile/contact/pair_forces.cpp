@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <type_traits>
 
+#include "granpile/contact/frictional_pairs.hpp"
 #include "granpile/core/parallel.hpp"
 
 namespace granpile {
@@ -19,7 +20,8 @@ void placePolygons(const ParticleStore& p, PlacedPolygons& out) {
 }
 
 void computeForces(const ContactLaw& law, std::span<const IndexPair> pairs,
-                   const PairBlocks& blocks, double gravity, ParticleStore& p) {
+                   const PairBlocks& blocks, double gravity, ParticleStore& p,
+                   const FrictionStep* friction) {
   parallelFor(static_cast<std::ptrdiff_t>(p.size()), [&](std::ptrdiff_t i) {
     p.force[i] = {0.0, -p.mass[i] * gravity};
   });
@@ -28,24 +30,27 @@ void computeForces(const ContactLaw& law, std::span<const IndexPair> pairs,
   // lambda would be each worker's own (empty) one, so they get this reference instead.
   thread_local PlacedPolygons callersBuffer;
   PlacedPolygons& placed = callersBuffer;
-  if (actsOnPolygons(law)) {
-    std::fill(p.torque.begin(), p.torque.end(), 0.0);
-    placePolygons(p, placed);
-  }
-  const auto pairsOfBlock = [&](std::size_t b) {
-    return pairs.subspan(blocks.start[b], blocks.start[b + 1] - blocks.start[b]);
-  };
+  if (actsOnPolygons(law) || friction != nullptr) std::fill(p.torque.begin(), p.torque.end(), 0.0);
+  if (actsOnPolygons(law)) placePolygons(p, placed);
   std::visit(
       [&](const auto& l) {
-        const auto scatter = [&](std::span<const IndexPair> some) {
-          if constexpr (std::is_same_v<std::decay_t<decltype(l)>, AreaLaw>) {
-            scatterForcesWith(l, some, placed, p);
+        constexpr bool kPolygons = std::is_same_v<std::decay_t<decltype(l)>, AreaLaw>;
+        // Pairs [first, last) of the list.
+        const auto scatter = [&](std::size_t first, std::size_t last) {
+          if (friction != nullptr) {
+            if constexpr (kPolygons) {
+              scatterFrictionalForcesWith(l, *friction, pairs, first, last, placed, p);
+            } else {
+              scatterFrictionalForcesWith(l, *friction, pairs, first, last, p);
+            }
+          } else if constexpr (kPolygons) {
+            scatterForcesWith(l, pairs.subspan(first, last - first), placed, p);
           } else {
-            scatterForcesWith(l, some, p);
+            scatterForcesWith(l, pairs.subspan(first, last - first), p);
           }
         };
         if (static_cast<std::ptrdiff_t>(pairs.size()) <= kMinParallelLoop) {
-          scatter(pairs);  // the same order as the blocks, one after another
+          scatter(0, pairs.size());  // the same order as the blocks, one after another
           return;
         }
         for (std::size_t parity = 0; parity < 2; ++parity) {
@@ -53,7 +58,8 @@ void computeForces(const ContactLaw& law, std::span<const IndexPair> pairs,
           parallelFor(
               half,
               [&](std::ptrdiff_t b) {
-                scatter(pairsOfBlock(2 * static_cast<std::size_t>(b) + parity));
+                const std::size_t block = 2 * static_cast<std::size_t>(b) + parity;
+                scatter(blocks.start[block], blocks.start[block + 1]);
               },
               static_cast<std::ptrdiff_t>(pairs.size()));
         }
@@ -64,29 +70,51 @@ void computeForces(const ContactLaw& law, std::span<const IndexPair> pairs,
 namespace {
 
 // Calls fn(contact, energy) for every closed contact of `law`, with the force at the current
-// velocities.
+// velocities; `friction` is only read.
 template <class Fn>
 void forEachContact(const ContactLaw& law, std::span<const IndexPair> pairs, const ParticleStore& p,
-                    Fn&& fn) {
+                    const FrictionStep* friction, Fn&& fn) {
+  // The friction forces from the springs as they are: nothing moves them, nothing is stored.
+  const std::optional<FrictionStep> reading =
+      friction == nullptr ? std::nullopt
+                          : std::optional<FrictionStep>(
+                                FrictionStep{friction->friction, friction->springs, {}, {}});
+  const auto withFriction = [&](Contact c, double energy, std::size_t k, auto&& evaluate) {
+    if (reading) {
+      const FrictionalForce f = evaluate(reading->springs[k]);
+      c.tangentialForce = f.tangent.force;
+      c.rollingTorque = f.rolling.force;
+      c.slip = f.tangent.slip;
+      energy += f.tangent.energy + f.rolling.energy;
+    }
+    fn(c, energy);
+  };
   std::visit(
       [&](const auto& l) {
         if constexpr (std::is_same_v<std::decay_t<decltype(l)>, AreaLaw>) {
           PlacedPolygons placed;
           placePolygons(p, placed);
-          forEachPolygonOverlap(
-              pairs, p, placed, [&](IndexPair pair, const PolygonContactGeometry& g) {
-                const NormalForce f = l.evaluate(g.overlap.area, g.chordLength, g.scale,
-                                                 contactNormalVelocity(p, pair, g));
-                fn(Contact{pair.i, pair.j, g.overlap.centroid, g.normal, g.depth(), f.magnitude,
-                           g.overlap.area},
-                   f.energy);
-              });
+          for (std::size_t k = 0; k < pairs.size(); ++k) {
+            const IndexPair pair = pairs[k];
+            const std::optional<PolygonContactGeometry> g = polygonContact(pair, p, placed);
+            if (!g) continue;
+            const NormalForce f = l.evaluate(g->overlap.area, g->chordLength, g->scale,
+                                             contactNormalVelocity(p, pair, *g));
+            withFriction(Contact{pair.i, pair.j, g->overlap.centroid, g->normal, g->depth(),
+                                 f.magnitude, g->overlap.area},
+                         f.energy, k, [&](ContactSpring s) {
+                           return frictionalPolygonForce(l, *reading, pair, *g, s, p);
+                         });
+          }
         } else {
-          forEachOverlap(pairs, p, [&](IndexPair pair, Vec2 n, double overlap, double) {
+          forEachOverlap(pairs, p, [&](IndexPair pair, Vec2 n, double overlap, std::size_t k) {
             const double vn = dot(p.velocity[pair.j] - p.velocity[pair.i], n);
             const Vec2 point = p.position[pair.i] + (p.radius[pair.i] - 0.5 * overlap) * n;
             const NormalForce f = l.evaluate(overlap, vn);
-            fn(Contact{pair.i, pair.j, point, n, overlap, f.magnitude, 0.0}, f.energy);
+            withFriction(Contact{pair.i, pair.j, point, n, overlap, f.magnitude, 0.0}, f.energy, k,
+                         [&](ContactSpring s) {
+                           return frictionalDiskForce(l, *reading, pair, n, overlap, s, p);
+                         });
           });
         }
       },
@@ -96,9 +124,9 @@ void forEachContact(const ContactLaw& law, std::span<const IndexPair> pairs, con
 }  // namespace
 
 ContactMeasures measureContacts(const ContactLaw& law, std::span<const IndexPair> pairs,
-                                const ParticleStore& p) {
+                                const ParticleStore& p, const FrictionStep* friction) {
   ContactMeasures m;
-  forEachContact(law, pairs, p, [&](const Contact& c, double energy) {
+  forEachContact(law, pairs, p, friction, [&](const Contact& c, double energy) {
     m.energy += energy;
     const double ratio = c.overlap / (2.0 * std::min(p.radius[c.i], p.radius[c.j]));
     if (ratio > m.maxOverlapRatio) {
@@ -110,9 +138,9 @@ ContactMeasures measureContacts(const ContactLaw& law, std::span<const IndexPair
 }
 
 std::vector<Contact> closedContacts(const ContactLaw& law, std::span<const IndexPair> pairs,
-                                    const ParticleStore& p) {
+                                    const ParticleStore& p, const FrictionStep* friction) {
   std::vector<Contact> out;
-  forEachContact(law, pairs, p, [&](const Contact& c, double) { out.push_back(c); });
+  forEachContact(law, pairs, p, friction, [&](const Contact& c, double) { out.push_back(c); });
   return out;
 }
 

@@ -16,6 +16,7 @@
 
 #include <array>
 #include <cmath>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -28,18 +29,20 @@
 
 namespace granpile {
 
-/// Calls fn(pair, normal, overlap, distance) for every listed pair whose disks overlap.
+/// Calls fn(pair, normal, overlap, k) for every listed pair whose disks overlap, k its index in
+/// `pairs`.
 template <class Fn>
 inline void forEachOverlap(std::span<const IndexPair> pairs, const ParticleStore& p, Fn&& fn) {
   const Vec2* pos = p.position.data();
   const double* rad = p.radius.data();
-  for (const IndexPair pair : pairs) {
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    const IndexPair pair = pairs[k];
     const Vec2 d = pos[pair.j] - pos[pair.i];
     const double reach = rad[pair.i] + rad[pair.j];
     const double dist2 = lengthSquared(d);
     if (dist2 >= reach * reach) continue;
     const double dist = std::sqrt(dist2);
-    fn(pair, (1.0 / dist) * d, reach - dist, dist);
+    fn(pair, (1.0 / dist) * d, reach - dist, k);
   }
 }
 
@@ -48,7 +51,7 @@ template <class Law>
 inline void scatterForcesWith(const Law& law, std::span<const IndexPair> pairs, ParticleStore& p) {
   Vec2* force = p.force.data();
   const Vec2* vel = p.velocity.data();
-  forEachOverlap(pairs, p, [&](IndexPair pair, Vec2 n, double overlap, double) {
+  forEachOverlap(pairs, p, [&](IndexPair pair, Vec2 n, double overlap, std::size_t) {
     const double vn = dot(vel[pair.j] - vel[pair.i], n);
     const Vec2 f = law.evaluate(overlap, vn).magnitude * n;
     force[pair.i] -= f;
@@ -80,21 +83,29 @@ struct PlacedPolygons {
 /// Places every polygon of `p` into `out` (reusing its storage).
 void placePolygons(const ParticleStore& p, PlacedPolygons& out);
 
+/// The geometry of polygons pair.i and pair.j, or nothing where they do not overlap.
+inline std::optional<PolygonContactGeometry> polygonContact(IndexPair pair, const ParticleStore& p,
+                                                            const PlacedPolygons& placed) {
+  const Vec2 d = p.position[pair.j] - p.position[pair.i];
+  const double reach = p.radius[pair.i] + p.radius[pair.j];
+  if (lengthSquared(d) >= reach * reach) return std::nullopt;
+  PolygonContactGeometry g;
+  g.overlap = overlapPolygons(placed.of(p, pair.i), placed.of(p, pair.j));
+  if (g.overlap.area == 0.0) return std::nullopt;
+  g.chordLength = length(g.overlap.chord);
+  g.normal = g.chordLength > 0.0 ? g.overlap.normal() : (1.0 / length(d)) * d;
+  g.scale = AreaLaw::lengthScale(p.radius[pair.i], p.radius[pair.j]);
+  return g;
+}
+
 /// Calls fn(pair, geometry) for every listed pair of polygons that overlap.
 template <class Fn>
 inline void forEachPolygonOverlap(std::span<const IndexPair> pairs, const ParticleStore& p,
                                   const PlacedPolygons& placed, Fn&& fn) {
   for (const IndexPair pair : pairs) {
-    const Vec2 d = p.position[pair.j] - p.position[pair.i];
-    const double reach = p.radius[pair.i] + p.radius[pair.j];
-    if (lengthSquared(d) >= reach * reach) continue;
-    PolygonContactGeometry g;
-    g.overlap = overlapPolygons(placed.of(p, pair.i), placed.of(p, pair.j));
-    if (g.overlap.area == 0.0) continue;
-    g.chordLength = length(g.overlap.chord);
-    g.normal = g.chordLength > 0.0 ? g.overlap.normal() : (1.0 / length(d)) * d;
-    g.scale = AreaLaw::lengthScale(p.radius[pair.i], p.radius[pair.j]);
-    fn(pair, g);
+    if (const std::optional<PolygonContactGeometry> g = polygonContact(pair, p, placed)) {
+      fn(pair, *g);
+    }
   }
 }
 
@@ -123,11 +134,15 @@ inline void scatterForcesWith(const AreaLaw& law, std::span<const IndexPair> pai
   });
 }
 
-/// Sets p.force to gravity m g (0, -1) plus every contact force of `law`, and (for polygons)
-/// p.torque to their torques. Threads scatter the even blocks of `blocks`, then the odd ones
-/// (pair_blocks.hpp), so the result does not depend on the number of threads.
+struct FrictionStep;
+
+/// Sets p.force to gravity m g (0, -1) plus every contact force of `law`, and (for polygons, or
+/// with `friction`) p.torque to their torques; with `friction` its springs move and, where it
+/// writes, are stored (frictional_pairs.hpp). Threads scatter the even blocks of `blocks`, then
+/// the odd ones (pair_blocks.hpp), so the result does not depend on the number of threads.
 void computeForces(const ContactLaw& law, std::span<const IndexPair> pairs,
-                   const PairBlocks& blocks, double gravity, ParticleStore& p);
+                   const PairBlocks& blocks, double gravity, ParticleStore& p,
+                   const FrictionStep* friction = nullptr);
 
 /// What a state check needs from the contacts.
 struct ContactMeasures {
@@ -136,12 +151,13 @@ struct ContactMeasures {
   IndexPair maxOverlapPair;      ///< the pair with that overlap
 };
 
-/// Elastic energy and the largest relative overlap of the listed contacts.
+/// Elastic energy (with `friction`, its springs' too) and the largest relative overlap of the
+/// listed contacts; `friction` is only read.
 ContactMeasures measureContacts(const ContactLaw& law, std::span<const IndexPair> pairs,
-                                const ParticleStore& p);
+                                const ParticleStore& p, const FrictionStep* friction = nullptr);
 
-/// The closed contacts (overlap > 0) with their geometry and normal force.
+/// The closed contacts (overlap > 0) with their geometry and forces; `friction` is only read.
 std::vector<Contact> closedContacts(const ContactLaw& law, std::span<const IndexPair> pairs,
-                                    const ParticleStore& p);
+                                    const ParticleStore& p, const FrictionStep* friction = nullptr);
 
 }  // namespace granpile

@@ -118,6 +118,8 @@ void putMethod(Writer& w, const FireState& fire) {
   w.put(fire.velocity);
   w.put(fire.angle);
   w.put(fire.angularVelocity);
+  w.put(fire.moved);
+  w.put(fire.turned);
   w.put(fire.parameters);
   w.put(fire.progress);
 }
@@ -130,6 +132,7 @@ void putState(Writer& w, const RelaxState& s) {
   w.put<std::int64_t>(s.step);
   w.put<std::int64_t>(s.stage);
   w.put(s.neighbors.pairs);
+  w.put(s.neighbors.springs);
   w.put(s.neighbors.builtAt);
   w.put<std::int64_t>(s.neighbors.builds);
   std::visit([&](const auto& method) { putMethod(w, method); }, s.method);
@@ -158,6 +161,8 @@ FireState getFire(Reader& r) {
   fire.velocity = r.getVector<Vec2>();
   fire.angle = r.getVector<double>();
   fire.angularVelocity = r.getVector<double>();
+  fire.moved = r.getVector<Vec2>();
+  fire.turned = r.getVector<double>();
   fire.parameters = r.get<FireParameters>();
   fire.progress = r.get<RelaxProgress>();
   return fire;
@@ -168,6 +173,7 @@ RelaxState getState(Reader& r) {
   s.step = r.get<std::int64_t>();
   s.stage = r.get<std::int64_t>();
   s.neighbors.pairs = r.getVector<IndexPair>();
+  s.neighbors.springs = r.getVector<ContactSpring>();
   s.neighbors.builtAt = r.getVector<Vec2>();
   s.neighbors.builds = r.get<std::int64_t>();
   switch (r.get<MethodTag>()) {

@@ -18,7 +18,7 @@
 namespace granpile {
 
 /// The checkpoint format this granpile reads and writes.
-inline constexpr std::uint32_t kCheckpointVersion = 7;  // 7: progress by energy too
+inline constexpr std::uint32_t kCheckpointVersion = 8;  // 8: contact springs (friction)
 
 /// What a checkpoint holds.
 struct Checkpoint {

@@ -1,5 +1,7 @@
 #include "granpile/neighbor/verlet_list.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -9,12 +11,18 @@
 
 namespace granpile {
 
-VerletList::VerletList(double skin) : skin_(skin) {
+VerletList::VerletList(double skin, bool keepsSprings) : skin_(skin), keepsSprings_(keepsSprings) {
   GRANPILE_ASSERT(skin > 0.0, "skin must be positive");
 }
 
 void VerletList::build(const ParticleStore& particles) {
   const std::size_t n = particles.size();
+  std::vector<IndexPair> oldPairs;
+  std::vector<ContactSpring> oldSprings;
+  if (keepsSprings_) {
+    oldPairs.swap(pairs_);
+    oldSprings.swap(springs_);
+  }
   pairs_.clear();
   builtAt_.assign(particles.position.begin(), particles.position.end());
   ++builds_;
@@ -22,6 +30,35 @@ void VerletList::build(const ParticleStore& particles) {
   // The list grew by doubling: up to half of its room may be empty.
   if (pairs_.capacity() > pairs_.size() + pairs_.size() / 2) pairs_.shrink_to_fit();
   blocks_ = PairBlocks::of(pairs_, n);
+  if (keepsSprings_) carrySprings(oldPairs, oldSprings);
+}
+
+void VerletList::carrySprings(std::span<const IndexPair> oldPairs,
+                              std::span<const ContactSpring> old) {
+  springs_.assign(pairs_.size(), ContactSpring{});
+  const auto before = [](IndexPair a, IndexPair b) {
+    return a.i < b.i || (a.i == b.i && a.j < b.j);
+  };
+  std::size_t k = 0;
+  for (std::size_t m = 0; m < oldPairs.size(); ++m) {
+    while (k < pairs_.size() && before(pairs_[k], oldPairs[m])) ++k;
+    if (k < pairs_.size() && pairs_[k] == oldPairs[m]) springs_[k] = old[m];
+  }
+}
+
+void VerletList::restore(std::vector<IndexPair> pairs, std::vector<Vec2> builtAt, long builds,
+                         std::vector<ContactSpring> springs) {
+  if (springs.size() != (keepsSprings_ ? pairs.size() : 0)) {
+    throw InputError(
+        fmt::format("a neighbour list of {} pairs with {} contact springs cannot "
+                    "continue a run {} friction",
+                    pairs.size(), springs.size(), keepsSprings_ ? "with" : "without"));
+  }
+  pairs_ = std::move(pairs);
+  springs_ = std::move(springs);
+  builtAt_ = std::move(builtAt);
+  builds_ = builds;
+  blocks_ = PairBlocks::of(pairs_, builtAt_.size());
 }
 
 void VerletList::buildPairs(const ParticleStore& particles) {

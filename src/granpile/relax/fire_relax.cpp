@@ -24,6 +24,9 @@ constexpr double kFireMinDt = 0.02;        // dt_min / dt_MD
 FireRelaxer::FireRelaxer(World world, RelaxSettings settings)
     : SteppedRelaxer(std::move(world), std::move(settings)),
       elasticLaw_(withoutDamping(system_.world.law)),
+      elasticFriction_(withoutDamping(system_.world.friction)),
+      moved_(system_.world.friction.active() ? system_.world.particles.size() : 0),
+      turned_(moved_.size()),
       acceleration_(system_.world.particles.size()),
       angularAcceleration_(system_.rotates ? system_.world.particles.size() : 0) {
   fire_.dt = settings_.dt;
@@ -46,23 +49,19 @@ void FireRelaxer::stepBack() {
     f.dt = std::max(f.dt * kFireShrink, kFireMinDt * settings_.dt);
     f.alpha = kFireAlphaStart;
   }
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    p.position[i] -= 0.5 * f.dt * p.velocity[i];  // half a step back, then stop
-    p.velocity[i] = {};
-  }
-  if (!system_.rotates) return;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    p.angle[i] -= 0.5 * f.dt * p.angularVelocity[i];
-    p.angularVelocity[i] = 0.0;
-  }
+  moveBy(-0.5 * f.dt);  // half a step back, then stop
+  std::fill(p.velocity.begin(), p.velocity.end(), Vec2{});
+  std::fill(p.angularVelocity.begin(), p.angularVelocity.end(), 0.0);
 }
 
 void FireRelaxer::fireStep() {
   ParticleStore& p = system_.world.particles;
   const bool rotates = system_.rotates;
   system_.neighbors.update(p);
-  computeForces(elasticLaw_, system_.neighbors.pairs(), system_.neighbors.blocks(),
-                system_.world.gravity, p);
+  const SpringMotion motion{moved_, turned_, 1.0};
+  system_.computeForcesWith(elasticLaw_, elasticFriction_, system_.world.gravity, &motion);
+  std::fill(moved_.begin(), moved_.end(), Vec2{});
+  std::fill(turned_.begin(), turned_.end(), 0.0);
   double power = 0.0;
   for (std::size_t i = 0; i < p.size(); ++i) power += dot(p.force[i], p.velocity[i]);
   if (rotates) {
@@ -98,12 +97,24 @@ void FireRelaxer::fireStep() {
   const double mix = aa > 0.0 ? f.alpha * std::sqrt(vv / aa) : 0.0;
   for (std::size_t i = 0; i < p.size(); ++i) {
     p.velocity[i] = (1.0 - f.alpha) * p.velocity[i] + mix * acceleration_[i];
-    p.position[i] += f.dt * p.velocity[i];
   }
-  if (!rotates) return;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    p.angularVelocity[i] = (1.0 - f.alpha) * p.angularVelocity[i] + mix * angularAcceleration_[i];
-    p.angle[i] += f.dt * p.angularVelocity[i];
+  if (rotates) {
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      p.angularVelocity[i] = (1.0 - f.alpha) * p.angularVelocity[i] + mix * angularAcceleration_[i];
+    }
+  }
+  moveBy(f.dt);
+}
+
+void FireRelaxer::moveBy(double dt) {
+  ParticleStore& p = system_.world.particles;
+  for (std::size_t i = 0; i < p.size(); ++i) p.position[i] += dt * p.velocity[i];
+  if (system_.rotates) {
+    for (std::size_t i = 0; i < p.size(); ++i) p.angle[i] += dt * p.angularVelocity[i];
+  }
+  for (std::size_t i = 0; i < moved_.size(); ++i) {
+    moved_[i] += dt * p.velocity[i];
+    turned_[i] += dt * p.angularVelocity[i];
   }
 }
 
@@ -122,7 +133,7 @@ std::string FireRelaxer::review(StateCheck& c) {
 
 RelaxState FireRelaxer::state() const {
   const ParticleStore& p = system_.world.particles;
-  FireState fire{p.position, p.velocity, {}, {}, fire_, progress_};
+  FireState fire{p.position, p.velocity, {}, {}, moved_, turned_, fire_, progress_};
   if (system_.rotates) {
     fire.angle = p.angle;
     fire.angularVelocity = p.angularVelocity;
@@ -136,7 +147,8 @@ void FireRelaxer::restore(const RelaxState& s) {
   ParticleStore& p = system_.world.particles;
   const std::size_t angles = system_.rotates ? p.size() : 0;
   if (fire->position.size() != p.size() || fire->velocity.size() != p.size() ||
-      fire->angle.size() != angles || fire->angularVelocity.size() != angles) {
+      fire->angle.size() != angles || fire->angularVelocity.size() != angles ||
+      fire->moved.size() != moved_.size() || fire->turned.size() != moved_.size()) {
     throw InputError(fmt::format("state for {} particles cannot continue a run of {}",
                                  fire->position.size(), p.size()));
   }
@@ -147,6 +159,8 @@ void FireRelaxer::restore(const RelaxState& s) {
     p.angle = fire->angle;
     p.angularVelocity = fire->angularVelocity;
   }
+  moved_ = fire->moved;
+  turned_ = fire->turned;
   system_.restoreNeighbors(s.neighbors);
   fire_ = fire->parameters;
   progress_ = fire->progress;

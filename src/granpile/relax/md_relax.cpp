@@ -59,7 +59,9 @@ void MdRelaxer::gearStep(bool predicted, bool predictNext) {
     if (system_.rotates) spin_.predict(p.angle, p.angularVelocity);
   }
   system_.neighbors.update(p);
-  system_.computeForces(gravityAt(time() + settings_.dt));
+  // The springs move with the relative velocities of the predicted state over the step.
+  const SpringMotion motion{p.velocity, p.angularVelocity, settings_.dt};
+  system_.computeForces(gravityAt(time() + settings_.dt), &motion);
   const double gamma = damping_.gamma;
   const auto acceleration = [&](std::size_t i) {
     return p.invMass[i] == 0.0 ? Vec2{} : p.invMass[i] * p.force[i] - gamma * p.velocity[i];

@@ -16,13 +16,15 @@ bool finite(Vec2 v) {
 }  // namespace
 
 PileSystem::PileSystem(World w, double skin)
-    : world(std::move(w)), neighbors(skin), rotates(actsOnPolygons(world.law)) {
+    : world(std::move(w)),
+      neighbors(skin, world.friction.active()),
+      rotates(actsOnPolygons(world.law) || world.friction.active()) {
   const ParticleStore& p = world.particles;
   for (std::size_t i = 0; i < p.size(); ++i) {
-    if (p.isPolygon(i) != rotates) {
+    if (p.isPolygon(i) != actsOnPolygons(world.law)) {
       throw InputError(fmt::format("particle {} is a {}, but the {} law acts between {}", i,
                                    p.isPolygon(i) ? "polygon" : "disk", nameOf(world.law),
-                                   rotates ? "polygons" : "disks"));
+                                   actsOnPolygons(world.law) ? "polygons" : "disks"));
     }
   }
   neighbors.build(p);
@@ -38,8 +40,20 @@ PileSystem::PileSystem(World w, double skin)
   domainHigh_ += Vec2{margin, margin};
 }
 
-void PileSystem::computeForces(double g) {
-  granpile::computeForces(world.law, neighbors.pairs(), neighbors.blocks(), g, world.particles);
+void PileSystem::computeForcesWith(const ContactLaw& law, const Friction& friction, double g,
+                                   const SpringMotion* motion) {
+  if (!friction.active()) {
+    granpile::computeForces(law, neighbors.pairs(), neighbors.blocks(), g, world.particles);
+    return;
+  }
+  const FrictionStep step{friction, neighbors.springs(), motion ? *motion : SpringMotion{},
+                          motion ? neighbors.springs() : std::span<ContactSpring>{}};
+  granpile::computeForces(law, neighbors.pairs(), neighbors.blocks(), g, world.particles, &step);
+}
+
+std::optional<FrictionStep> PileSystem::readFriction() const {
+  if (!world.friction.active()) return std::nullopt;
+  return FrictionStep{world.friction, neighbors.springs(), {}, {}};
 }
 
 StateCheck PileSystem::measure(double g) {
@@ -72,7 +86,9 @@ StateCheck PileSystem::measure(double g) {
           c.maxTorqueResidual, std::abs(p.torque[i]) / (p.mass[i] * world.gravity * p.radius[i]));
     }
   }
-  const ContactMeasures contacts = measureContacts(world.law, neighbors.pairs(), p);
+  const std::optional<FrictionStep> friction = readFriction();
+  const ContactMeasures contacts =
+      measureContacts(world.law, neighbors.pairs(), p, friction ? &*friction : nullptr);
   c.maxOverlapRatio = contacts.maxOverlapRatio;
   c.maxOverlapPair = contacts.maxOverlapPair;
   c.potentialEnergy = gravitational + contacts.energy;
@@ -101,17 +117,20 @@ std::string PileSystem::abortReason(const StateCheck& c, double abortOverlap) co
 }
 
 std::vector<Contact> PileSystem::contacts() const {
-  return closedContacts(world.law, neighbors.pairs(), world.particles);
+  const std::optional<FrictionStep> friction = readFriction();
+  return closedContacts(world.law, neighbors.pairs(), world.particles,
+                        friction ? &*friction : nullptr);
 }
 
 NeighborState PileSystem::neighborState() const {
   return {{neighbors.pairs().begin(), neighbors.pairs().end()},
+          {neighbors.springs().begin(), neighbors.springs().end()},
           neighbors.builtAt(),
           neighbors.builds()};
 }
 
 void PileSystem::restoreNeighbors(const NeighborState& s) {
-  neighbors.restore(s.pairs, s.builtAt, s.builds);
+  neighbors.restore(s.pairs, s.builtAt, s.builds, s.springs);
 }
 
 }  // namespace granpile

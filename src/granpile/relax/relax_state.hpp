@@ -8,6 +8,7 @@
 #include <variant>
 #include <vector>
 
+#include "granpile/contact/friction.hpp"
 #include "granpile/core/index_pair.hpp"
 #include "granpile/core/vec2.hpp"
 
@@ -59,9 +60,11 @@ struct RelaxProgress {
   }
 };
 
-/// The Verlet list: its pairs, the positions of its last build and its builds so far.
+/// The Verlet list: its pairs (with friction their contacts' springs), the positions of its last
+/// build and its builds so far.
 struct NeighborState {
   std::vector<IndexPair> pairs;
+  std::vector<ContactSpring> springs;
   std::vector<Vec2> builtAt;
   long builds = 0;
 };
@@ -99,7 +102,9 @@ struct FireParameters {
 /// FIRE: the positions and fictitious velocities (angles too for polygons) and its parameters.
 struct FireState {
   std::vector<Vec2> position, velocity;
-  std::vector<double> angle, angularVelocity;  ///< polygons; empty for disks
+  std::vector<double> angle, angularVelocity;  ///< polygons and friction; empty otherwise
+  std::vector<Vec2> moved;     ///< friction: displacements since the last force evaluation
+  std::vector<double> turned;  ///< friction: turns since the last force evaluation
   FireParameters parameters;
   RelaxProgress progress;  ///< by step
 };

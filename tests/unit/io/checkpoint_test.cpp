@@ -28,7 +28,8 @@ fs::path scratch(const std::string& name) {
 RelaxState common(long step) {
   RelaxState s;
   s.step = step;
-  s.neighbors = {{{0, 1}, {1, 2}}, {{0.5, 1.0}, {1.5, 2.0}, {2.5, 3.0}}, 7};
+  s.neighbors = {
+      {{0, 1}, {1, 2}}, {{2.5e-7, -0.125}, {0.0, 0.0}}, {{0.5, 1.0}, {1.5, 2.0}, {2.5, 3.0}}, 7};
   return s;
 }
 
@@ -58,8 +59,14 @@ TEST(Checkpoint, EachMethodsStateReadsBackAsWritten) {
   md.previousTotalEnergy = 3.5e-6;
   md.progress = {{0.125, 4200}, {2.75e-6, 4100}};
   md.damping = {12.5, 400, {{1, 2}, {3, 4}}, {{5, 6}, {7, 8}}, {}, {}};
-  FireState fire{{{1, 2}}, {{-3, 4}},          {0.5},
-                 {-0.25},  {1e-6, 0.2, 15, 2}, {{0.0625, 900}, {-1.5, 800}}};
+  FireState fire{{{1, 2}},
+                 {{-3, 4}},
+                 {0.5},
+                 {-0.25},
+                 {{1e-9, -2e-9}},
+                 {3e-7},
+                 {1e-6, 0.2, 15, 2},
+                 {{0.0625, 900}, {-1.5, 800}}};
   NewtonState newton{{{9, 8}, {7, 6}}};
   long checked = 0;
   for (const RelaxState& state :
@@ -73,6 +80,9 @@ TEST(Checkpoint, EachMethodsStateReadsBackAsWritten) {
     EXPECT_EQ(back.overrides, std::vector<std::string>{"relax.dt=1e-6"});
     EXPECT_EQ(back.state.step, state.step);
     EXPECT_EQ(back.state.neighbors.pairs, state.neighbors.pairs);
+    ASSERT_EQ(back.state.neighbors.springs.size(), 2u);
+    EXPECT_EQ(back.state.neighbors.springs[0].tangential, 2.5e-7);
+    EXPECT_EQ(back.state.neighbors.springs[0].rolling, -0.125);
     EXPECT_EQ(back.state.neighbors.builtAt, state.neighbors.builtAt);
     EXPECT_EQ(back.state.neighbors.builds, 7);
     ASSERT_EQ(back.state.method.index(), state.method.index());
@@ -90,6 +100,8 @@ TEST(Checkpoint, EachMethodsStateReadsBackAsWritten) {
     } else if (const auto* f = std::get_if<FireState>(&back.state.method)) {
       EXPECT_EQ(f->velocity, fire.velocity);
       EXPECT_EQ(f->angularVelocity, fire.angularVelocity);
+      EXPECT_EQ(f->moved, fire.moved);
+      EXPECT_EQ(f->turned, fire.turned);
       EXPECT_EQ(f->progress.residual.least, fire.progress.residual.least);
       EXPECT_EQ(f->progress.residual.at, fire.progress.residual.at);
       EXPECT_EQ(f->progress.energy.least, -1.5);

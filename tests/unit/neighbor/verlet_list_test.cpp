@@ -29,8 +29,9 @@ ParticleStore randomDisks(std::mt19937& rng, int n) {
 std::vector<std::pair<std::uint32_t, std::uint32_t>> overlapsFromList(const VerletList& list,
                                                                       const ParticleStore& p) {
   std::vector<std::pair<std::uint32_t, std::uint32_t>> out;
-  forEachOverlap(list.pairs(), p,
-                 [&](IndexPair pair, Vec2, double, double) { out.emplace_back(pair.i, pair.j); });
+  forEachOverlap(list.pairs(), p, [&](IndexPair pair, Vec2, double, std::size_t) {
+    out.emplace_back(pair.i, pair.j);
+  });
   std::sort(out.begin(), out.end());
   return out;
 }
