@@ -24,6 +24,8 @@ add_executable(granpile_tests
   unit/linalg/amd_ordering_test.cpp
   unit/energy/mirror_symmetry_test.cpp
   physics/collision_test.cpp
+  physics/friction_test.cpp
+  physics/oblique_collision_test.cpp
   physics/resting_disk_test.cpp
   physics/paper_pile_test.cpp
   physics/fire_test.cpp
