@@ -12,7 +12,7 @@ import numpy as np
 PARTICLE_COLUMNS = ["id", "layer", "fixed", "x", "z", "angle", "vx", "vz",
                     "Sxx", "Szz", "Sxz", "Szx", "omega", "shape", "diameter",
                     "volume"]
-CONTACT_COLUMNS = ["i", "j", "cx", "cz", "nx", "nz", "overlap", "fn", "area"]
+CONTACT_COLUMNS = ["i", "j", "cx", "cz", "nx", "nz", "overlap", "fn", "area", "ft", "slip"]
 ROW_COLUMNS = ["row", "index", "x", "X", "Sxx", "Szz", "Sxz", "Szx", "Smax", "Smin", "phi_deg",
                "angle"]
 SUMMARY_KEYS = ["n_particles", "n_mobile", "steps", "scenario", "version"]

@@ -31,6 +31,7 @@ add_library(granpile_core STATIC
   granpile/scenario/scenario_schema.cpp
   granpile/scenario/scenario_parser.cpp
   granpile/scenario/run_plan.cpp
+  granpile/scenario/friction_plan.cpp
   granpile/scenario/coarse_start.cpp
   granpile/analysis/stress.cpp
   granpile/analysis/ensemble_profile.cpp

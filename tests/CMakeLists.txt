@@ -26,6 +26,7 @@ add_executable(granpile_tests
   physics/collision_test.cpp
   physics/friction_test.cpp
   physics/oblique_collision_test.cpp
+  physics/frictional_pile_test.cpp
   physics/resting_disk_test.cpp
   physics/paper_pile_test.cpp
   physics/fire_test.cpp

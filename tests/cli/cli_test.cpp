@@ -61,7 +61,7 @@ TEST_F(Cli, SmallPileWritesTheDocumentedFiles) {
   ASSERT_EQ(runGranpile("run " + scenario.string() + " --out " + (dir_ / "out").string()), 0);
   EXPECT_EQ(firstLine(dir_ / "out/particles.csv"),
             "id,layer,fixed,x,z,angle,vx,vz,Sxx,Szz,Sxz,Szx,omega,shape,diameter,volume");
-  EXPECT_EQ(firstLine(dir_ / "out/contacts.csv"), "i,j,cx,cz,nx,nz,overlap,fn,area");
+  EXPECT_EQ(firstLine(dir_ / "out/contacts.csv"), "i,j,cx,cz,nx,nz,overlap,fn,area,ft,slip");
   EXPECT_EQ(firstLine(dir_ / "out/rows.csv"),
             "row,index,x,X,Sxx,Szz,Sxz,Szx,Smax,Smin,phi_deg,angle");
   const auto summary = nlohmann::json::parse(readFile(dir_ / "out/summary.json"));

@@ -228,7 +228,7 @@ TEST(ObliqueCollision, GrossSlidingTakesMuTimesTheNormalImpulse) {
   // The relative tangential velocity falls by J_t/(m/6), each disk turns by 2 J_t/(m r), and
   // the normal restitution is e. Along the normal at separation; the pair turns by a few
   // thousandths of a radian while in contact, which this closed form leaves out.
-  for (const auto [mu, degrees] :
+  for (const auto& [mu, degrees] :
        {std::pair{0.1, 45.0}, std::pair{0.1, 75.0}, std::pair{0.5, 75.0}}) {
     const double angle = degrees * kDegree;
     const Outcome o = granpile(angle, mu, 2.0 / 7.0, 1000.0);

@@ -90,6 +90,9 @@ PileAnalysis analysePile(const ParticleStore& particles, std::span<const Contact
     Stress2& s = out.stress[i];
     s = {s.xx * scale, s.zz * scale, s.xz * scale, s.zx * scale};
     out.principal.push_back(principalAxes(s));
+    if (!particles.isFixed(i)) {
+      out.maxStressAsymmetry = std::max(out.maxStressAsymmetry, std::abs(s.xz - s.zx));
+    }
     out.X.push_back((particles.position[i].x - frame.xLeft) / frame.width);
     if (particles.layer[i] == 1) {
       out.row1SumSzzDx += s.zz * dX;
@@ -104,11 +107,12 @@ PileAnalysis analysePile(const ParticleStore& particles, std::span<const Contact
   // The fixed row carries the upward force it exerts on its mobile partners.
   double bottomLoad = 0.0;
   for (const Contact& c : contacts) {
-    const double fzOnJ = c.normalForce * c.normal.z;
+    const double fzOnJ = c.force().z;
     if (particles.isFixed(c.i) && !particles.isFixed(c.j)) bottomLoad += fzOnJ;
     if (particles.isFixed(c.j) && !particles.isFixed(c.i)) bottomLoad -= fzOnJ;
   }
   out.bottomLoadOverWeight = bottomLoad / frame.mobileWeight;
+  for (const Contact& c : contacts) out.slidingContacts += c.slip ? 1 : 0;
   countNetwork(particles, contacts, out);
   return out;
 }

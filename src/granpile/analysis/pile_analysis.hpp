@@ -51,7 +51,10 @@ struct PileAnalysis {
   double row1SumSzzDx = 0.0;               ///< sum over layer 1 of S_zz dX, dX = d0/l
   double row1CentreSxxOverSzz = 0.0;       ///< mean S_xx/S_zz over |X - 0.5| < 0.1 in layer 1
   double bottomLoadOverWeight = 0.0;       ///< vertical force on the fixed row / (m g)
-  NetworkCounts network;                   ///< contact network counts
+  /// The largest |S_xz - S_zx| of a mobile grain: its contact forces' torque, in units of S
+  double maxStressAsymmetry = 0.0;
+  long slidingContacts = 0;  ///< contacts at the Coulomb limit (Contact::slip)
+  NetworkCounts network;     ///< contact network counts
 };
 
 /// The frame of a pile: l from the bottom row, m g from the mobile particles' masses.

@@ -22,7 +22,7 @@ std::vector<Stress2> particleStress(const ParticleStore& particles,
     return 1.0 / (cellVolumes.empty() ? volume : cellVolumes[i]);
   };
   for (const Contact& c : contacts) {
-    const Vec2 fOnJ = c.normalForce * c.normal;  // what i exerts on j
+    const Vec2 fOnJ = c.force();  // what i exerts on j
     addDyad(stress[c.i], c.point - particles.position[c.i], fOnJ, scale(c.i));
     addDyad(stress[c.j], c.point - particles.position[c.j], -fOnJ, scale(c.j));
   }

@@ -2,8 +2,10 @@
 /// Per-particle stress (Eq. 3 of Luding & Matuttis) and its principal axes (Eq. 4).
 ///
 ///   sigma_ab^(i) = (1/V^(i)) sum_c s_a f_b,
-/// s = contact point - centre of i, f = force that i exerts on its partner at c. With this sign
-/// a compressed particle has positive normal stresses (granular-mechanics convention).
+/// s = contact point - centre of i, f = the whole force (normal and tangential) that i exerts on
+/// its partner at c. With this sign a compressed particle has positive normal stresses
+/// (granular-mechanics convention). sigma_xz - sigma_zx = (1/V) sum_c s x f is the torque of the
+/// contact forces on i over V: zero for a grain in torque balance without rolling torques.
 
 #include <span>
 #include <vector>

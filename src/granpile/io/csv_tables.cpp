@@ -24,10 +24,11 @@ void writeParticlesCsv(TextStream& out, const ParticleStore& p, const PileAnalys
 
 void writeContactsCsv(TextStream& out, std::span<const Contact> contacts) {
   auto it = out.it();
-  fmt::format_to(it, "i,j,cx,cz,nx,nz,overlap,fn,area\n");
+  fmt::format_to(it, "i,j,cx,cz,nx,nz,overlap,fn,area,ft,slip\n");
   for (const Contact& c : contacts) {
-    fmt::format_to(it, "{},{},{},{},{},{},{},{},{}\n", c.i, c.j, c.point.x, c.point.z, c.normal.x,
-                   c.normal.z, c.overlap, c.normalForce, c.area);
+    fmt::format_to(it, "{},{},{},{},{},{},{},{},{},{},{}\n", c.i, c.j, c.point.x, c.point.z,
+                   c.normal.x, c.normal.z, c.overlap, c.normalForce, c.area, c.tangentialForce,
+                   c.slip ? 1 : 0);
     out.pass();
   }
 }

@@ -156,6 +156,10 @@ void writeContactsVtu(TextStream& out, const ParticleStore& p, std::span<const C
             [&](std::size_t c, Out o) { fmt::format_to(o, "{}", contacts[c].normalForce); });
   dataArray(out, "Float64", "overlap", 1, m,
             [&](std::size_t c, Out o) { fmt::format_to(o, "{}", contacts[c].overlap); });
+  dataArray(out, "Float64", "ft", 1, m,
+            [&](std::size_t c, Out o) { fmt::format_to(o, "{}", contacts[c].tangentialForce); });
+  dataArray(out, "UInt8", "slip", 1, m,
+            [&](std::size_t c, Out o) { fmt::format_to(o, "{}", contacts[c].slip ? 1 : 0); });
   fmt::format_to(it, "</CellData>\n");
   footer(out);
 }

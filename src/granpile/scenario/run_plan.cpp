@@ -13,7 +13,9 @@
 #include "granpile/integrate/gear5.hpp"
 #include "granpile/integrate/gear5_stability.hpp"
 #include "granpile/relax/md_relax.hpp"
+#include "granpile/scenario/friction_plan.hpp"
 #include "granpile/scenario/pile_disorder.hpp"
+#include "granpile/scenario/plan_checker.hpp"
 #include "granpile/scenario/scenario_schema.hpp"
 
 namespace granpile {
@@ -38,21 +40,6 @@ long countAtLeast(long least, double ratio) {
   constexpr double kMostCount = 1e18;
   return std::max(least, static_cast<long>(ratio < kMostCount ? std::ceil(ratio) : kMostCount));
 }
-
-class Checker {
- public:
-  explicit Checker(const ScenarioSpec& spec) : spec_(spec) {}
-
-  [[noreturn]] void fail(const std::string& key, const std::string& message) const {
-    auto it = spec_.origin.find(key);
-    const std::string where = it != spec_.origin.end() ? it->second : spec_.source;
-    throw InputError(fmt::format("{}: {} {}", where, key, message));
-  }
-  bool given(const std::string& key) const { return spec_.origin.contains(key); }
-
- private:
-  const ScenarioSpec& spec_;
-};
 
 // The direction of the contacts that carry the pile: from a bottom grain up to a grain of layer 1.
 const Vec2 kLoadDirection{0.5, 0.8660254037844386};
@@ -83,7 +70,7 @@ void derivePolygonContact(const ScenarioSpec& spec, const Pile30Spec& pile, doub
 // Each key's own range was checked by the parser (scenario_schema.cpp); these checks involve
 // two or more keys. The disorder's keys against each other and the pile; vacancies against the
 // lattice.
-void checkDisorder(const ScenarioSpec& s, const Checker& c) {
+void checkDisorder(const ScenarioSpec& s, const PlanChecker& c) {
   const DisorderSection& d = s.disorder;
   const bool bidisperse = d.distribution == SizeDistribution::Bidisperse;
   for (const char* key : {"disorder.fraction", "disorder.ratio"}) {
@@ -125,7 +112,7 @@ void checkDisorder(const ScenarioSpec& s, const Checker& c) {
   }
 }
 
-void checkConsistency(const ScenarioSpec& s, const Checker& c) {
+void checkConsistency(const ScenarioSpec& s, const PlanChecker& c) {
   if (s.pile.bottomSpacing && !(*s.pile.bottomSpacing < 2.0 * s.pile.diameter)) {
     c.fail("pile.bottom_spacing",
            fmt::format("must be below 2 d0 = {} m, or a grain falls through the fixed row (got {})",
@@ -187,7 +174,7 @@ void checkConsistency(const ScenarioSpec& s, const Checker& c) {
 
 // The contact law's constants, the contact time and the slowest mode (run_plan.hpp).
 DerivedParameters deriveParameters(const ScenarioSpec& spec, const Pile30Spec& pile,
-                                   const Checker& check) {
+                                   const PlanChecker& check) {
   DerivedParameters d;
   const double d0 = pile.diameter;
   const double e = spec.contact.exponent;
@@ -270,7 +257,8 @@ double slowestPeriodSteps(const DerivedParameters& d, const RelaxSettings& r) {
 
 // MD and FIRE act on a check (the ramp's end, the monitors, a stop request, a checkpoint) only
 // there: at least once a period of the slowest mode, or every kDefaultCheckEvery steps.
-void checkCheckInterval(const DerivedParameters& d, const RelaxSettings& r, const Checker& check) {
+void checkCheckInterval(const DerivedParameters& d, const RelaxSettings& r,
+                        const PlanChecker& check) {
   const double most = std::max(kDefaultCheckEvery, std::floor(slowestPeriodSteps(d, r)));
   if (r.method == RelaxMethod::Newton || static_cast<double>(r.checkEvery) <= most) return;
   check.fail("relax.check_every",
@@ -282,7 +270,7 @@ void checkCheckInterval(const DerivedParameters& d, const RelaxSettings& r, cons
 
 // MD's damping, ramp and kinetic-energy monitor.
 MdSettings mdSettings(const ScenarioSpec& spec, const DerivedParameters& d, const RelaxSettings& r,
-                      const Checker& check) {
+                      const PlanChecker& check) {
   MdSettings md;
   const bool isMd = spec.relax.method == RelaxMethod::Md;
   md.globalDamping = spec.relax.globalDamping.value_or(kGlobalDampingPerOmega * d.slowestFrequency);
@@ -322,14 +310,18 @@ MdSettings mdSettings(const ScenarioSpec& spec, const DerivedParameters& d, cons
 
 // The relaxation's settings: the time step and its checks, then each method's own.
 RelaxSettings relaxSettings(const ScenarioSpec& spec, const DerivedParameters& d,
-                            const Checker& check) {
+                            const Friction& friction, const PlanChecker& check) {
   const double d0 = spec.pile.diameter;
   RelaxSettings r;
   r.method = spec.relax.method;
   // The stiffest lattice mode: omega^2 = 6 k_lin/m, and in MD (FIRE and Newton have no
   // dashpot) the damping rate of the same mode, 6 c/m, plus the largest global damping.
   // The lightest grain's: disorder makes some grains lighter than d0's.
-  const double omegaMax = std::sqrt(kLatticeModeFactor * d.linearStiffness / d.lightestMass);
+  // With friction each contact adds its tangential spring, which also turns both grains: on a
+  // disk's spin it acts (1 + m r^2/I) = 3 times as stiffly as on its translation.
+  const double tangential = friction.active() ? 3.0 * friction.stiffnessRatio : 0.0;
+  const double omegaMax =
+      std::sqrt(kLatticeModeFactor * d.linearStiffness * (1.0 + tangential) / d.lightestMass);
   const double damping = stiffestDamping(spec, d);
   const double largestStable =
       largestStableGearStep(omegaMax, damping, kGearStabilityLimit / omegaMax);
@@ -376,7 +368,7 @@ struct Derived {
 // Refuses a scenario whose derived quantities are not finite or not representable, naming the
 // first given key they come from (each key's own range is only "> 0").
 void checkRepresentable(const std::vector<Derived>& quantities, const ScenarioSpec& spec,
-                        const Checker& check) {
+                        const PlanChecker& check) {
   for (const Derived& q : quantities) {
     const double v = q.value;
     const bool zeroOk = q.mayBeZero && v == 0.0;
@@ -408,7 +400,7 @@ void checkRepresentable(const std::vector<Derived>& quantities, const ScenarioSp
 
 const std::vector<const char*> kMassKeys = {"pile.d0", "pile.density", "pile.thickness"};
 
-void checkDerived(const DerivedParameters& d, const ScenarioSpec& spec, const Checker& check) {
+void checkDerived(const DerivedParameters& d, const ScenarioSpec& spec, const PlanChecker& check) {
   const std::vector<const char*> contact = {
       "contact.stiffness", "contact.modulus", "contact.max_overlap", "pile.d0", "pile.density",
       "pile.thickness",    "gravity.g"};
@@ -429,7 +421,7 @@ void checkDerived(const DerivedParameters& d, const ScenarioSpec& spec, const Ch
                      spec, check);
 }
 
-void checkSettings(const RelaxSettings& r, const ScenarioSpec& spec, const Checker& check) {
+void checkSettings(const RelaxSettings& r, const ScenarioSpec& spec, const PlanChecker& check) {
   checkRepresentable(
       {{"time step", r.dt, "s", false, {"relax.dt", "pile.d0", "gravity.g"}},
        {"global damping",
@@ -445,7 +437,7 @@ void checkSettings(const RelaxSettings& r, const ScenarioSpec& spec, const Check
 }  // namespace
 
 RunPlan resolveRun(const ScenarioSpec& spec) {
-  const Checker check(spec);
+  const PlanChecker check(spec);
   checkConsistency(spec, check);
   checkDisorder(spec, check);
 
@@ -470,7 +462,8 @@ RunPlan resolveRun(const ScenarioSpec& spec) {
   }
   plan.derived = deriveParameters(spec, plan.pile, check);
   checkDerived(plan.derived, spec, check);
-  plan.settings = relaxSettings(spec, plan.derived, check);
+  plan.world.friction = planFriction(spec, plan.derived.stiffness, check);
+  plan.settings = relaxSettings(spec, plan.derived, plan.world.friction, check);
   checkSettings(plan.settings, spec, check);
   const DerivedParameters& d = plan.derived;
   plan.world.law = makeContactLaw(spec.contact.exponent, d.stiffness, d.damping, "contact.e");

@@ -60,7 +60,7 @@ RunPlan planRun(const ScenarioSpec& spec);
 inline RunPlan withoutParticles(const RunPlan& plan) {
   return {plan.spec,
           plan.pile,
-          World{{}, plan.world.law, plan.world.gravity, plan.world.baseHeight},
+          World{{}, plan.world.law, plan.world.friction, plan.world.gravity, plan.world.baseHeight},
           plan.settings,
           plan.derived,
           {},

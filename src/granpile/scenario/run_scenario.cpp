@@ -141,6 +141,17 @@ nlohmann::json disorderJson(const RunOutcome& o) {
           {"misfit_over_overlap", spread * o.plan.pile.diameter / o.plan.derived.designOverlap}};
 }
 
+// Null without friction.
+nlohmann::json frictionJson(const RunOutcome& o) {
+  const Friction& f = o.plan.world.friction;
+  if (!f.active()) return nullptr;
+  const auto contacts = static_cast<double>(o.contacts.size());
+  return {{"sliding_contacts", o.analysis.slidingContacts},
+          {"sliding_fraction",
+           contacts > 0 ? static_cast<double>(o.analysis.slidingContacts) / contacts : 0.0},
+          {"max_stress_asymmetry", o.analysis.maxStressAsymmetry}};
+}
+
 nlohmann::json regionJson(const RegionCounts& r) {
   return {{"horizontal_closed", r.horizontalClosed},
           {"horizontal_open", r.horizontalOpen},
@@ -182,6 +193,7 @@ nlohmann::json summaryJson(const RunOutcome& o) {
       {"row1_sum_Szz_dX", o.analysis.row1SumSzzDx},
       {"row1_center_Sxx_over_Szz", o.analysis.row1CentreSxxOverSzz},
       {"bottom_load_over_weight", o.analysis.bottomLoadOverWeight},
+      {"friction", frictionJson(o)},
       {"max_overlap_over_d0", maxOverlap / plan.pile.diameter},
       {"neighbor_list_builds", o.neighborBuilds},
       {"contact_law", nameOf(plan.world.law)},

@@ -231,6 +231,25 @@ std::vector<ScenarioKey> contactKeys() {
       {"contact.viscosity", KeyType::Number, "N s/m", nonNegative(), "from damping_ratio",
        "polygons: eta of the dashpot (eta/l) dA/dt",
        field<&S::contact, &ContactSection::viscosity>()},
+      {"contact.friction", KeyType::Number, "-", nonNegative(), "0",
+       "mu of Coulomb friction, |F_t| <= mu |F_n|, with a tangential spring that remembers each "
+       "contact's history (Cundall-Strack); 0: frictionless, grains do not turn (disks)",
+       field<&S::contact, &ContactSection::friction>()},
+      {"contact.tangential_ratio", KeyType::Number, "-", positive(), "2/7",
+       "k_t / K_n: the tangential spring over the normal contact stiffness dF_n/d(delta) "
+       "(Hertz: k_t grows as sqrt(delta), Mindlin's form); excludes contact.tangential_stiffness",
+       field<&S::contact, &ContactSection::tangentialRatio>()},
+      {"contact.tangential_stiffness", KeyType::Number, "N/m^(1+e)", positive(), "-",
+       "disks: k_t = this delta^e (linear: N/m); excludes contact.tangential_ratio",
+       field<&S::contact, &ContactSection::tangentialStiffness>()},
+      {"contact.tangential_damping", KeyType::Number, "N s/m", nonNegative(), "0",
+       "gamma_t of the tangential dashpot, F_t = -k_t xi - gamma_t v_t (within the Coulomb "
+       "limit)",
+       field<&S::contact, &ContactSection::tangentialDamping>()},
+      {"contact.rolling_friction", KeyType::Number, "-", nonNegative(), "0",
+       "disks: mu_r of the rolling resistance, a spring torque limited to mu_r R* |F_n| "
+       "(Ai et al. 2011, type C; R* = r_i r_j/(r_i + r_j))",
+       field<&S::contact, &ContactSection::rollingFriction>()},
   };
 }
 

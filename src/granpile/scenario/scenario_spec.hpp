@@ -56,14 +56,19 @@ struct DisorderSection {
 
 /// [contact]
 struct ContactSection {
-  double exponent = 0.0;               ///< e = e1 = e2 of Eqs. (1), (2)
-  std::optional<double> stiffness;     ///< k_e, N/m^(1+e); default from max_overlap
-  double maxOverlap = 1e-4;            ///< largest static overlap wanted, in units of d0
-  std::optional<double> damping;       ///< mu_e, N s/m^(1+e)
-  std::optional<double> restitution;   ///< e_n of a mobile-mobile collision (e = 0 only)
-  std::optional<double> dampingRatio;  ///< fraction of critical damping; default 0.2
-  std::optional<double> modulus;       ///< E of the overlap-area law, N/m (polygons)
-  std::optional<double> viscosity;     ///< eta of the overlap-area law, N s/m (polygons)
+  double exponent = 0.0;                      ///< e = e1 = e2 of Eqs. (1), (2)
+  std::optional<double> stiffness;            ///< k_e, N/m^(1+e); default from max_overlap
+  double maxOverlap = 1e-4;                   ///< largest static overlap wanted, in units of d0
+  std::optional<double> damping;              ///< mu_e, N s/m^(1+e)
+  std::optional<double> restitution;          ///< e_n of a mobile-mobile collision (e = 0 only)
+  std::optional<double> dampingRatio;         ///< fraction of critical damping; default 0.2
+  std::optional<double> modulus;              ///< E of the overlap-area law, N/m (polygons)
+  std::optional<double> viscosity;            ///< eta of the overlap-area law, N s/m (polygons)
+  double friction = 0.0;                      ///< mu of the Coulomb limit |F_t| <= mu |F_n|
+  std::optional<double> tangentialRatio;      ///< k_t / K_n; default 2/7
+  std::optional<double> tangentialStiffness;  ///< disks: k_t = this delta^e, N/m^(1+e)
+  double tangentialDamping = 0.0;             ///< gamma_t, N s/m
+  double rollingFriction = 0.0;               ///< mu_r of the rolling torque |M| <= mu_r R* |F_n|
 };
 
 /// [gravity]

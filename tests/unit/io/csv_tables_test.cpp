@@ -61,15 +61,17 @@ TEST(CsvTables, ContactsCsvHoldsEveryContactAsWritten) {
   ASSERT_FALSE(o.contacts.empty());
   const auto lines = cellsOf(textOf([&](TextStream& out) { writeContactsCsv(out, o.contacts); }));
   ASSERT_EQ(lines.size(), o.contacts.size() + 1);
-  EXPECT_EQ(lines[0],
-            (std::vector<std::string>{"i", "j", "cx", "cz", "nx", "nz", "overlap", "fn", "area"}));
+  EXPECT_EQ(lines[0], (std::vector<std::string>{"i", "j", "cx", "cz", "nx", "nz", "overlap", "fn",
+                                                "area", "ft", "slip"}));
   for (std::size_t k = 0; k < o.contacts.size(); ++k) {
     const auto& c = lines[k + 1];
-    ASSERT_EQ(c.size(), 9u);
+    ASSERT_EQ(c.size(), 11u);
     EXPECT_EQ(std::stoul(c[0]), o.contacts[k].i);
     EXPECT_EQ(std::stoul(c[1]), o.contacts[k].j);
     EXPECT_EQ(std::stod(c[6]), o.contacts[k].overlap);
     EXPECT_EQ(std::stod(c[7]), o.contacts[k].normalForce);
+    EXPECT_EQ(std::stod(c[9]), o.contacts[k].tangentialForce);
+    EXPECT_EQ(c[10], o.contacts[k].slip ? "1" : "0");
   }
 }
 
