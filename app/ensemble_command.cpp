@@ -33,6 +33,7 @@ ScenarioSpec withSeed(const EnsembleOptions& o, long seed) {
 int exitStatusOf(RelaxEnding ending) {
   switch (ending) {
     case RelaxEnding::Static:
+    case RelaxEnding::TimeLimit:
       return 0;
     case RelaxEnding::StepLimit:
       return kExitNotConverged;

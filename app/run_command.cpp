@@ -55,11 +55,13 @@ int runAndWrite(RunPlan run, OutputFolder& folder, const CheckpointPolicy& polic
                 const RelaxState* resume = nullptr, double progressEvery = -1.0) {
   const RunPlan plan = withoutParticles(run);  // what the hooks and messages read
   ProgressReporter progress(plan.settings, stderr, progressEvery, resume ? resume->step : 0);
-  progress.phase(
-      fmt::format("{}: {} law, L = {}, {} particles, dt = {:.3g} s, gamma = {:.3g} 1/s{}",
-                  plan.spec.name, nameOf(plan.world.law), plan.pile.bottomCount,
-                  run.world.particles.size(), plan.settings.dt, plan.settings.md.globalDamping,
-                  resume ? fmt::format(", resuming at step {}", resume->step) : ""));
+  progress.phase(fmt::format(
+      "{}: {} law, {}, {} particles, dt = {:.3g} s, gamma = {:.3g} 1/s{}", plan.spec.name,
+      nameOf(plan.world.law),
+      plan.spec.pile.builder == PileBuilder::File ? "grains of " + plan.spec.pile.file
+                                                  : fmt::format("L = {}", plan.pile.bottomCount),
+      run.world.particles.size(), plan.settings.dt, plan.settings.md.globalDamping,
+      resume ? fmt::format(", resuming at step {}", resume->step) : ""));
   progress.phase(fmt::format("writing into {}, moved to {} when the run ends",
                              folder.staging().string(), folder.path().string()));
   const std::uint64_t pile = pileFingerprint(run.world.particles);
@@ -95,6 +97,7 @@ int runAndWrite(RunPlan run, OutputFolder& folder, const CheckpointPolicy& polic
   int status = 0;
   switch (outcome.relax.ending) {
     case RelaxEnding::Static:
+    case RelaxEnding::TimeLimit:
       break;
     case RelaxEnding::StepLimit:
       status = kExitNotConverged;
@@ -108,9 +111,11 @@ int runAndWrite(RunPlan run, OutputFolder& folder, const CheckpointPolicy& polic
                                          stopSignal() == SIGINT ? "SIGINT" : "SIGTERM", last.step);
       break;
   }
+  const bool timed = outcome.relax.ending == RelaxEnding::TimeLimit;
   progress.phase(fmt::format(
       "{} after {} {} ({:.2f} s): KE/PE = {:.2e}, residual = {:.2e}",
-      status == 0                   ? "static"
+      timed                         ? "ran to relax.max_time"
+      : status == 0                 ? "static"
       : status == kExitNotConverged ? "step limit reached, NOT static"
                                     : "run cut short, NOT static",
       last.step, plan.settings.method == RelaxMethod::Newton ? "Newton iterations" : "steps",

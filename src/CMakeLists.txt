@@ -32,6 +32,8 @@ add_library(granpile_core STATIC
   granpile/scenario/scenario_parser.cpp
   granpile/scenario/run_plan.cpp
   granpile/scenario/friction_plan.cpp
+  granpile/scenario/file_plan.cpp
+  granpile/scenario/file_builder.cpp
   granpile/scenario/coarse_start.cpp
   granpile/analysis/stress.cpp
   granpile/analysis/ensemble_profile.cpp
@@ -40,6 +42,7 @@ add_library(granpile_core STATIC
   granpile/io/atomic_file.cpp
   granpile/io/input_file.cpp
   granpile/io/rows_csv_reader.cpp
+  granpile/io/grains_csv_reader.cpp
   granpile/io/csv_tables.cpp
   granpile/io/vtk_files.cpp
   granpile/io/checkpoint.cpp

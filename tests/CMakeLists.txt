@@ -36,6 +36,7 @@ add_executable(granpile_tests
   physics/local_relax_test.cpp
   cli/cli_test.cpp
   cli/bad_scenarios_test.cpp
+  cli/grains_file_test.cpp
   cli/restart_test.cpp
   cli/disorder_test.cpp
   cli/run_outputs_test.cpp

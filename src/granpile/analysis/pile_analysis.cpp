@@ -18,6 +18,13 @@ PileFrame pileFrame(const ParticleStore& particles, double diameter, double grav
       f.mobileWeight += particles.mass[i] * gravity;
     }
   }
+  // A configuration without a fixed row (a grains file): its whole extent.
+  if (lo > hi) {
+    for (const Vec2 x : particles.position) {
+      lo = std::min(lo, x.x);
+      hi = std::max(hi, x.x);
+    }
+  }
   f.diameter = diameter;
   f.xLeft = lo - 0.5 * diameter;
   f.width = hi - lo + diameter;

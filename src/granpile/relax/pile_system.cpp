@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "granpile/contact/pair_forces.hpp"
 #include "granpile/core/errors.hpp"
@@ -79,11 +80,12 @@ StateCheck PileSystem::measure(double g) {
     }
     c.kineticEnergy += 0.5 * p.mass[i] * lengthSquared(p.velocity[i]);
     gravitational += p.mass[i] * g * (x.z - world.baseHeight);
-    c.maxResidual = std::max(c.maxResidual, length(p.force[i]) / (p.mass[i] * world.gravity));
+    const double weight = p.mass[i] * world.referenceGravity();
+    c.maxResidual = std::max(c.maxResidual, length(p.force[i]) / weight);
     if (rotates) {
       c.kineticEnergy += 0.5 * p.inertia[i] * p.angularVelocity[i] * p.angularVelocity[i];
-      c.maxTorqueResidual = std::max(
-          c.maxTorqueResidual, std::abs(p.torque[i]) / (p.mass[i] * world.gravity * p.radius[i]));
+      c.maxTorqueResidual =
+          std::max(c.maxTorqueResidual, std::abs(p.torque[i]) / (weight * p.radius[i]));
     }
   }
   const std::optional<FrictionStep> friction = readFriction();
@@ -92,7 +94,10 @@ StateCheck PileSystem::measure(double g) {
   c.maxOverlapRatio = contacts.maxOverlapRatio;
   c.maxOverlapPair = contacts.maxOverlapPair;
   c.potentialEnergy = gravitational + contacts.energy;
-  c.keOverPe = c.potentialEnergy > 0.0 ? c.kineticEnergy / c.potentialEnergy : 0.0;
+  // Grains in flight before any contact (no gravity): all of the energy is kinetic.
+  c.keOverPe = c.potentialEnergy > 0.0 ? c.kineticEnergy / c.potentialEnergy
+               : c.kineticEnergy > 0.0 ? std::numeric_limits<double>::infinity()
+                                       : 0.0;
   return c;
 }
 

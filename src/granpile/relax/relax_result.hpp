@@ -32,7 +32,7 @@ struct StateCheck {
 using CheckCallback = std::function<bool(const StateCheck&)>;
 
 /// How a relaxation ended.
-enum class RelaxEnding { Static, StepLimit, Aborted, Stopped };
+enum class RelaxEnding { Static, StepLimit, TimeLimit, Aborted, Stopped };
 
 /// What Newton's method reports of its run (newton_relax.hpp).
 struct NewtonReport {

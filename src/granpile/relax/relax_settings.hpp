@@ -3,6 +3,8 @@
 /// factorisation, which Newton chooses for the system it solves). The settings every method
 /// reads sit in RelaxSettings itself; each method's own sit in its own struct.
 
+#include <limits>
+
 #include "granpile/linalg/sparse_cholesky.hpp"
 
 namespace granpile {
@@ -49,8 +51,11 @@ struct RelaxSettings {
   /// s, the time step of MD and FIRE's start; Newton scales its shifts by the stiffness it was
   /// derived for (t_c = 50 dt).
   double dt = 0.0;
-  double residual = 1e-4;     ///< static when max |F_i|/(m_i g) over mobile particles is below
-  long maxSteps = 1000000;    ///< stop (not converged) after this many steps or iterations
+  double residual = 1e-4;   ///< static when max |F_i|/(m_i g) over mobile particles is below
+  long maxSteps = 1000000;  ///< stop (not converged) after this many steps or iterations
+  /// s: MD and FIRE stop at the first check at or after this simulated time (RelaxEnding::
+  /// TimeLimit), for dynamics that are not meant to reach a static state
+  double maxTime = std::numeric_limits<double>::infinity();
   long checkEvery = 100;      ///< steps between two checks of the stop criterion
   double skin = 0.0;          ///< m, Verlet-list skin (and Newton's trust region)
   double abortOverlap = 0.1;  ///< abort: an overlap above this fraction of the diameter

@@ -34,6 +34,10 @@ RelaxResult SteppedRelaxer::relax(const CheckCallback& onCheck) {
       result.ending = RelaxEnding::StepLimit;
       return result;
     }
+    if (c.time >= settings_.maxTime) {
+      result.ending = RelaxEnding::TimeLimit;
+      return result;
+    }
   }
 }
 

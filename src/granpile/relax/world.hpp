@@ -13,6 +13,10 @@ struct World {
   Friction friction;              ///< tangential friction and rolling resistance (none: mu = 0)
   double gravity = 9.81;          ///< m/s^2, final magnitude of g (acts along -z)
   double baseHeight = 0.0;        ///< m, z of the bottom row's centres: zero of E_pot
+
+  /// The acceleration residuals and stresses are measured in: g, or standard gravity where g is
+  /// 0 (a configuration without gravity).
+  double referenceGravity() const { return gravity > 0.0 ? gravity : 9.80665; }
 };
 
 }  // namespace granpile

@@ -103,7 +103,7 @@ std::vector<IndexPair> closedCounterparts(const std::vector<Vec2>& fine, const P
 // Whether the pile Newton starts from is the full monodisperse lattice, which the smaller pile
 // scales to: not with holes, nor with sizes disordered from the start ("grow" starts from it).
 bool startsMonodisperse(const ScenarioSpec& spec) {
-  return spec.pile.vacancies.empty() &&
+  return spec.pile.builder == PileBuilder::Lattice && spec.pile.vacancies.empty() &&
          (!isDisordered(spec.disorder) || spec.disorder.protocol == DisorderProtocol::Grow);
 }
 

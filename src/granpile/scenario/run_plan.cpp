@@ -13,6 +13,7 @@
 #include "granpile/integrate/gear5.hpp"
 #include "granpile/integrate/gear5_stability.hpp"
 #include "granpile/relax/md_relax.hpp"
+#include "granpile/scenario/file_plan.hpp"
 #include "granpile/scenario/friction_plan.hpp"
 #include "granpile/scenario/pile_disorder.hpp"
 #include "granpile/scenario/plan_checker.hpp"
@@ -174,13 +175,13 @@ void checkConsistency(const ScenarioSpec& s, const PlanChecker& c) {
 
 // The contact law's constants, the contact time and the slowest mode (run_plan.hpp).
 DerivedParameters deriveParameters(const ScenarioSpec& spec, const Pile30Spec& pile,
-                                   const PlanChecker& check) {
+                                   const PileMeasure& measure, const PlanChecker& check) {
   DerivedParameters d;
   const double d0 = pile.diameter;
   const double e = spec.contact.exponent;
-  const int layers = pileLayerCount(spec.pile.bottomCount);
-  d.mass = grainMass(pile);
-  d.lightestMass = d.mass * lightestMassFactor(spec.disorder);
+  const int layers = measure.layers;
+  d.mass = measure.mass;
+  d.lightestMass = measure.lightestMass;
   const double weight = d.mass * spec.gravity.g;
   const double maxForce = (layers - 1) * weight / std::sqrt(3.0);
   // What the dashpot constant multiplies at the design overlap: c = mu_e delta^e for disks,
@@ -210,7 +211,10 @@ DerivedParameters deriveParameters(const ScenarioSpec& spec, const Pile30Spec& p
   } else {
     if (spec.contact.stiffness) {
       d.stiffness = *spec.contact.stiffness;
-      d.designOverlap = std::pow(maxForce / d.stiffness, 1.0 / (1.0 + e));
+      // Without gravity (a grains file) nothing presses the grains together: Hertz's
+      // linearised stiffness is taken at max_overlap instead.
+      d.designOverlap = maxForce > 0.0 ? std::pow(maxForce / d.stiffness, 1.0 / (1.0 + e))
+                                       : spec.contact.maxOverlap * d0;
     } else {
       d.designOverlap = spec.contact.maxOverlap * d0;
       d.stiffness = maxForce / std::pow(d.designOverlap, 1.0 + e);
@@ -337,6 +341,12 @@ RelaxSettings relaxSettings(const ScenarioSpec& spec, const DerivedParameters& d
   }
   r.residual = spec.relax.residual;
   r.maxSteps = spec.relax.maxSteps;
+  if (spec.relax.maxTime) {
+    if (r.method == RelaxMethod::Newton) {
+      check.fail("relax.max_time", "applies to \"md\" and \"fire\", which take time steps");
+    }
+    r.maxTime = *spec.relax.maxTime;
+  }
   r.checkEvery = spec.relax.checkEvery;
   r.skin = spec.relax.skin * d0;
   r.abortOverlap = spec.relax.abortOverlap;
@@ -407,7 +417,7 @@ void checkDerived(const DerivedParameters& d, const ScenarioSpec& spec, const Pl
   std::vector<const char*> weight = kMassKeys;
   weight.push_back("gravity.g");
   checkRepresentable({{"grain mass", d.mass, "kg", false, kMassKeys},
-                      {"grain weight", d.mass * spec.gravity.g, "N", false, weight},
+                      {"grain weight", d.mass * spec.gravity.g, "N", true, weight},
                       {"design overlap", d.designOverlap, "m", false, contact},
                       {"contact stiffness", d.linearStiffness, "N/m", false, contact},
                       {"contact time", d.contactTime, "s", false, contact},
@@ -434,16 +444,30 @@ void checkSettings(const RelaxSettings& r, const ScenarioSpec& spec, const PlanC
       spec, check);
 }
 
+// The lattice's measures: its layers and the grain of d0, disorder's lightest.
+PileMeasure latticeMeasure(const ScenarioSpec& spec, const Pile30Spec& pile) {
+  PileMeasure m;
+  m.layers = pileLayerCount(spec.pile.bottomCount);
+  m.mass = grainMass(pile);
+  m.lightestMass = m.mass * lightestMassFactor(spec.disorder);
+  return m;
+}
+
 }  // namespace
 
 RunPlan resolveRun(const ScenarioSpec& spec) {
   const PlanChecker check(spec);
+  checkBuilderKeys(spec, check);
   checkConsistency(spec, check);
   checkDisorder(spec, check);
 
   RunPlan plan;
   plan.spec = spec;
-  const double d0 = spec.pile.diameter;
+  const bool file = spec.pile.builder == PileBuilder::File;
+  // A grains file is read here for its masses and height; planRun() reads it again.
+  const std::optional<ParticleStore> grains =
+      file ? std::optional(buildFromGrainsFile(grainsFileSpec(spec))) : std::nullopt;
+  const double d0 = file && !check.given("pile.d0") ? meanDiameter(*grains) : spec.pile.diameter;
   plan.pile = {spec.pile.bottomCount,
                d0,
                spec.pile.density,
@@ -452,15 +476,20 @@ RunPlan resolveRun(const ScenarioSpec& spec) {
                std::nullopt,
                spec.pile.vacancies};
   if (spec.pile.shape == PileShape::Polygon) {
-    plan.pile.polygon = PolygonGrain{spec.pile.sides, spec.pile.polygonSize,
-                                     spec.pile.angleDegrees * std::numbers::pi / 180.0};
+    // A file's polygons: the contact constants are derived for the first grain's shape.
+    const int sides = file ? static_cast<int>(grains->shapes.front().size()) : spec.pile.sides;
+    plan.pile.polygon =
+        PolygonGrain{sides, spec.pile.polygonSize,
+                     file ? 0.0 : spec.pile.angleDegrees * std::numbers::pi / 180.0};
     try {
-      checkPolygonLattice(plan.pile);
+      if (!file) checkPolygonLattice(plan.pile);
     } catch (const InputError& error) {
       check.fail(check.given("pile.angle") ? "pile.angle" : "pile.polygon_size", error.what());
     }
   }
-  plan.derived = deriveParameters(spec, plan.pile, check);
+  const PileMeasure measure =
+      file ? grainsMeasure(*grains, d0, spec.pile.file) : latticeMeasure(spec, plan.pile);
+  plan.derived = deriveParameters(spec, plan.pile, measure, check);
   checkDerived(plan.derived, spec, check);
   plan.world.friction = planFriction(spec, plan.derived.stiffness, check);
   plan.settings = relaxSettings(spec, plan.derived, plan.world.friction, check);
@@ -474,6 +503,14 @@ RunPlan resolveRun(const ScenarioSpec& spec) {
 
 RunPlan planRun(const ScenarioSpec& spec) {
   RunPlan plan = resolveRun(spec);
+  if (spec.pile.builder == PileBuilder::File) {
+    plan.world.particles = buildFromGrainsFile(grainsFileSpec(spec));
+    // The zero of the gravitational energy: the lowest centre, as the lattice's bottom row.
+    const auto& z = plan.world.particles.position;
+    plan.world.baseHeight =
+        std::min_element(z.begin(), z.end(), [](Vec2 a, Vec2 b) { return a.z < b.z; })->z;
+    return plan;
+  }
   plan.world.particles = buildPile30(plan.pile);
   if (isDisordered(spec.disorder)) {
     std::vector<double> target =

@@ -70,7 +70,8 @@ RunOutcome runPlan(RunPlan plan, const RunHook& hook, const RelaxState* resume,
   out.contacts = sim.contacts();
   out.neighborBuilds = sim.neighbors().builds();
   out.finalState = sim.state();
-  PileFrame frame = pileFrame(out.particles, out.plan.pile.diameter, out.plan.world.gravity);
+  PileFrame frame =
+      pileFrame(out.particles, out.plan.pile.diameter, out.plan.world.referenceGravity());
   if (out.plan.spec.analysis.volume == StressVolume::Voronoi) {
     frame.cellVolumes = radicalCellAreas(out.particles);
   }

@@ -121,6 +121,18 @@ std::vector<ScenarioKey> pileKeys() {
        "\"pile\"",
        "free text echoed in summary.json",
        topField<&S::name>()},
+      {"pile.builder", KeyType::Text, "-", oneOf({"lattice", "file"}), "\"lattice\"",
+       "where the grains come from: \"lattice\", the paper's 30-degree pile of pile.L; "
+       "\"file\", the grains of pile.file",
+       field<&S::pile, &PileSection::builder>()},
+      {"pile.file",
+       KeyType::Text,
+       "-",
+       {},
+       "-",
+       "\"file\": a CSV of grains, columns id, x, z, d, fixed (and vx, vz, omega; polygons: "
+       "sides, angle), SI units, relative to the scenario's folder; particles.csv is one",
+       field<&S::pile, &PileSection::file>()},
       {"pile.L", KeyType::Integer, "-", between(4, 10000, false), "100",
        "particles in the fixed bottom row; H = floor((L-1)/3)+1 layers",
        field<&S::pile, &PileSection::bottomCount>()},
@@ -256,8 +268,10 @@ std::vector<ScenarioKey> contactKeys() {
 // [gravity]
 std::vector<ScenarioKey> gravityKeys() {
   return {
-      {"gravity.g", KeyType::Number, "m/s^2", positive(), "9.81",
-       "final gravitational acceleration", field<&S::gravity, &GravitySection::g>()},
+      {"gravity.g", KeyType::Number, "m/s^2", nonNegative(), "9.81",
+       "final gravitational acceleration (0: none, for a pile.builder = \"file\" "
+       "configuration; residuals are then relative to m 9.81 m/s^2)",
+       field<&S::gravity, &GravitySection::g>()},
       {"gravity.ramp_time", KeyType::Number, "s", nonNegative(), "2 pi/omega_1",
        "time over which g rises smoothly from 0", field<&S::gravity, &GravitySection::rampTime>()},
   };
@@ -330,6 +344,10 @@ std::vector<ScenarioKey> relaxKeys() {
       {"relax.max_steps", KeyType::Integer, "-", between(1, 1e12, false), "2000000",
        "step limit; reaching it first is exit status 3",
        field<&S::relax, &RelaxSection::maxSteps>()},
+      {"relax.max_time", KeyType::Number, "s", positive(), "-",
+       "\"md\" and \"fire\": stop at the first check after this much simulated time, exit "
+       "status 0 (for dynamics not meant to reach static: a collision, a grain rolling)",
+       field<&S::relax, &RelaxSection::maxTime>()},
       {"relax.check_every", KeyType::Integer, "-", between(1, 1e9, false), "100",
        "steps between two checks of the stop and abort criteria (MD and FIRE: at most a "
        "period of the slowest mode, or 100)",

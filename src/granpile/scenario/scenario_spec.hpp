@@ -19,11 +19,16 @@ namespace granpile {
 /// The grains' shape.
 enum class PileShape { Disk, Polygon };
 
+/// Where the grains come from.
+enum class PileBuilder { Lattice, File };
+
 /// [pile]
 struct PileSection {
-  int bottomCount = 100;                ///< L
-  double diameter = 1.5e-3;             ///< d0, m
-  double density = 2500.0;              ///< kg/m^3
+  PileBuilder builder = PileBuilder::Lattice;  ///< the paper's 30-degree pile, or a grains file
+  std::string file;          ///< "file": the grains file, relative to the scenario file's folder
+  int bottomCount = 100;     ///< L
+  double diameter = 1.5e-3;  ///< d0, m
+  double density = 2500.0;   ///< kg/m^3
   std::optional<double> thickness;      ///< m; default d0
   std::optional<double> bottomSpacing;  ///< m; default d0
   PileShape shape = PileShape::Disk;    ///< disks or regular polygons
@@ -89,12 +94,13 @@ struct RelaxSection {
   std::optional<double> globalDamping;  ///< 1/s; default from the pile's slowest mode
   /// "md": gamma follows the slowest motion; default: on unless globalDamping is given
   std::optional<bool> adaptiveDamping;
-  double keOverPe = 1e-8;     ///< E_kin/E_pot threshold
-  double residual = 1e-4;     ///< max |F_i|/(m_i g) threshold
-  long maxSteps = 2000000;    ///< step limit
-  long checkEvery = 100;      ///< steps between checks
-  double skin = 0.05;         ///< Verlet skin in units of d0
-  double abortOverlap = 0.1;  ///< abort when an overlap exceeds this fraction of d
+  double keOverPe = 1e-8;         ///< E_kin/E_pot threshold
+  double residual = 1e-4;         ///< max |F_i|/(m_i g) threshold
+  std::optional<double> maxTime;  ///< s of simulated time after which MD and FIRE stop
+  long maxSteps = 2000000;        ///< step limit
+  long checkEvery = 100;          ///< steps between checks
+  double skin = 0.05;             ///< Verlet skin in units of d0
+  double abortOverlap = 0.1;      ///< abort when an overlap exceeds this fraction of d
   /// Abort when E_kin rises this many checks in a row; default: one period of the pile's slowest
   /// mode, and at least 50.
   std::optional<long> abortKeRisingChecks;

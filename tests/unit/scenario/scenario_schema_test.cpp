@@ -82,9 +82,9 @@ TEST(ScenarioSchema, EnumeratedKeysTakeTheirChoicesOnly) {
                                                   key.allowed.text)));
     }
   }
-  // pile.shape, pile.polygon_size, relax.method, relax.factorisation, disorder.distribution,
-  // disorder.mass, disorder.protocol, analysis.volume
-  EXPECT_EQ(checked, 8);
+  // pile.builder, pile.shape, pile.polygon_size, relax.method, relax.factorisation,
+  // disorder.distribution, disorder.mass, disorder.protocol, analysis.volume
+  EXPECT_EQ(checked, 9);
 }
 
 }  // namespace
