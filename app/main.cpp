@@ -127,6 +127,7 @@ CLI::App* addEnsembleCommand(CLI::App& app, EnsembleOptions& options) {
 struct ReproduceOptions {
   std::string out;        ///< default: results/paper, or results/disorder
   std::string scenarios;  ///< default: the shipped scenarios/paper, or scenarios/disorder
+  std::string friction;   ///< default: the shipped scenarios/friction
   bool disorder = false;
   long realisations = 40;
 };
@@ -140,6 +141,10 @@ CLI::App* addReproduceCommand(CLI::App& app, ReproduceOptions& options) {
                         "folder with linear.toml, hertz.toml and polygon.toml (with --disorder: "
                         "linear.toml and hertz.toml; default: the shipped scenarios/paper or "
                         "scenarios/disorder)");
+  reproduce->add_option("--friction-scenarios", options.friction,
+                        "folder with the frictional piles compared with linear.toml's, every "
+                        "*.toml in it (default: the shipped scenarios/friction; \"none\": no "
+                        "friction section)");
   reproduce->add_flag("--disorder", options.disorder,
                       "Luding's disorder and vacancy set-up instead of the paper's piles");
   reproduce
@@ -188,7 +193,9 @@ int runReproduce(const ReproduceOptions& o) {
   const std::string scenarios =
       o.scenarios.empty() ? std::string(GRANPILE_SOURCE_DIR) + "/scenarios/" + set : o.scenarios;
   if (o.disorder) return reproduceDisorderCommand(out, scenarios, o.realisations);
-  return reproduceCommand(out, scenarios);
+  const std::string friction =
+      o.friction.empty() ? std::string(GRANPILE_SOURCE_DIR) + "/scenarios/friction" : o.friction;
+  return reproduceCommand(out, scenarios, friction == "none" ? "" : friction);
 }
 
 int main(int argc, char** argv) {

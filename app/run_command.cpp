@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <optional>
@@ -220,22 +221,50 @@ int runAnew(RunPlan plan, const fs::path& dir) {
   return runAndWrite(std::move(plan), folder, {});
 }
 
-int reproduceCommand(const fs::path& out, const std::string& scenarioDir) {
+// The frictional piles of `dir`: every scenario file in it, by name; none for an empty `dir`.
+std::vector<fs::path> frictionScenarios(const std::string& dir) {
+  std::vector<fs::path> files;
+  if (dir.empty()) return files;
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(dir, ec)) {
+    if (entry.path().extension() == ".toml") files.push_back(entry.path());
+  }
+  if (ec || files.empty()) {
+    throw InputError(fmt::format("{}: no frictional pile scenarios (*.toml) to read{}", dir,
+                                 ec ? ": " + ec.message() : ""));
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+int reproduceCommand(const fs::path& out, const std::string& scenarioDir,
+                     const std::string& frictionDir) {
   // Plan every run first: a bad scenario stops before anything is written.
   std::vector<RunPlan> plans;
+  std::vector<std::string> names(kPaperRuns.begin(), kPaperRuns.end());
   for (const auto& name : kPaperRuns) {
     plans.push_back(planRun(parseScenarioFile(scenarioDir + "/" + name + ".toml")));
   }
+  std::vector<std::string> frictional;
+  for (const fs::path& file : frictionScenarios(frictionDir)) {
+    plans.push_back(planRun(parseScenarioFile(file.string())));
+    frictional.push_back("friction/" + file.stem().string());
+    names.push_back(frictional.back());
+  }
   std::error_code ec;
-  fs::create_directories(out, ec);
+  fs::create_directories(out / "friction", ec);
   int worst = 0;
   for (std::size_t k = 0; k < plans.size(); ++k) {
-    worst = std::max(worst, runAnew(std::move(plans[k]), out / kPaperRuns[k]));
+    worst = std::max(worst, runAnew(std::move(plans[k]), out / names[k]));
     if (stopSignal() != 0) return worst;
   }
   fmt::print(stderr, "granpile: drawing the figures and the report\n");
   std::vector<std::string> args = {out.string(), "--runs"};
   args.insert(args.end(), kPaperRuns.begin(), kPaperRuns.end());
+  if (!frictional.empty()) {
+    args.emplace_back("--friction");
+    args.insert(args.end(), frictional.begin(), frictional.end());
+  }
   const int plotStatus = runPythonScript("reproduce_report.py", args);
   if (plotStatus != 0) return plotStatus;
   fmt::print(stderr, "granpile: report in {}\n", (out / "report.html").string());

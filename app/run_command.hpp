@@ -30,8 +30,10 @@ int runCommand(const RunOptions& o);
 /// status.
 int runAnew(RunPlan plan, const std::filesystem::path& dir);
 
-/// Runs the paper's piles (`scenarioDir`'s linear, hertz and polygon scenarios) into `out` and
+/// Runs the paper's piles (`scenarioDir`'s linear, hertz and polygon scenarios) and the
+/// frictional piles (every scenario of `frictionDir`, none where it is empty) into `out` and
 /// draws their figures and report; returns the worst exit status.
-int reproduceCommand(const std::filesystem::path& out, const std::string& scenarioDir);
+int reproduceCommand(const std::filesystem::path& out, const std::string& scenarioDir,
+                     const std::string& frictionDir);
 
 }  // namespace granpile

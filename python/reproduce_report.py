@@ -14,6 +14,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+import friction_report  # noqa: E402
 import granpile_figures as figures  # noqa: E402
 import granpile_report as report  # noqa: E402
 from granpile_run import Run, RunFolderError  # noqa: E402
@@ -145,8 +146,9 @@ def paragraphs(runs):
     }
 
 
-def write_reports(runs, out, figure_paths):
-    """report.md and report.html: the runs, the table, and each figure with its reading."""
+def write_reports(runs, out, figure_paths, frictional=()):
+    """report.md and report.html: the runs, the table, and each figure with its reading; with
+    frictional runs, their section after the paper's (friction_report.py)."""
     text = paragraphs(runs)
     scen = [f"{r.label}: `{r.summary['scenario']['source']}`, "
             f"L = {r.summary['scenario']['pile']['L']}, "
@@ -159,7 +161,10 @@ def write_reports(runs, out, figure_paths):
                        ("fig3", "Figure 3: principal axes of row 1"),
                        ("fig4", "Figure 4: stress field")):
         sections.append({"heading": title, "figure": figure_paths[key][0], "text": [text[key]]})
-    report.write(out, "report", "Reproduction of Luding & Matuttis, frictionless 30° piles",
+    if frictional:
+        sections += friction_report.section([runs[0], *frictional], figure_paths)
+    title = "Reproduction of Luding & Matuttis, frictionless 30° piles"
+    report.write(out, "report", title + (", and the same with friction" if frictional else ""),
                  sections)
 
 
@@ -168,15 +173,22 @@ def main(argv):
     parser.add_argument("out", help="folder holding the runs; the figures and report go here")
     parser.add_argument("--runs", nargs="+", default=["linear", "hertz", "polygon"],
                         help="run sub-folders, in the order of the legend")
+    parser.add_argument("--friction", nargs="*", default=[],
+                        help="run sub-folders of the first run's pile with friction, compared "
+                             "with it in figures 5 and 6")
     args = parser.parse_args(argv)
     try:
         runs = [Run(os.path.join(args.out, name)) for name in args.runs]
+        frictional = sorted((Run(os.path.join(args.out, name)) for name in args.friction),
+                            key=friction_report.mu)
     except RunFolderError as e:
         print(f"granpile reproduce: error: {e}", file=sys.stderr)
         return 2
     paths = {"fig1": figure1(runs, args.out), "fig2": figure2(runs, args.out),
              "fig3": figure3(runs, args.out), "fig4": figure4(runs, args.out)}
-    write_reports(runs, args.out, paths)
+    if frictional:
+        paths.update(friction_report.figures_of([runs[0], *frictional], args.out, FORMATS))
+    write_reports(runs, args.out, paths, frictional)
     for p in [*sum(paths.values(), []), "report.md", "report.html"]:
         print(f"granpile reproduce: wrote {os.path.join(args.out, os.path.basename(p))}",
               file=sys.stderr)

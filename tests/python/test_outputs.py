@@ -45,6 +45,10 @@ class SmallRuns(unittest.TestCase):
                           "--set", 'pile.polygon_size="inscribed"', "--set", "pile.angle=15",
                           "--out", os.path.join(cls.tmp, "polygon"))
         assert result.returncode == 0, result.stderr
+        for mu in ("0.1", "0.5"):
+            result = granpile("run", scenario, "--set", f"contact.friction={mu}",
+                              "--out", os.path.join(cls.tmp, f"friction{mu}"))
+            assert result.returncode == 0, result.stderr
 
     @classmethod
     def tearDownClass(cls):
@@ -107,6 +111,24 @@ class SmallRuns(unittest.TestCase):
             report = f.read()
         for needle in ("Σ_row1 S_zz ΔX", "centre S_xx/S_zz", "horizontal open / closed",
                        "## Figure 3"):
+            self.assertIn(needle, report)
+
+    def test_reproduction_report_compares_the_frictional_piles(self):
+        out = os.path.join(self.tmp, "with_friction")
+        os.makedirs(out)
+        for name in ("linear", "hertz", "friction0.1", "friction0.5"):
+            os.symlink(os.path.join(self.tmp, name), os.path.join(out, name))
+        result = subprocess.run([sys.executable, os.path.join(SCRIPT_DIR, "reproduce_report.py"),
+                                 out, "--runs", "linear", "hertz",
+                                 "--friction", "friction0.5", "friction0.1"],
+                                capture_output=True, text=True, check=False)
+        self.assertEqual(result.returncode, 0, result.stderr)
+        self.assertPicture(os.path.join(out, "fig5_friction_row1.png"), 12, 4.8)
+        self.assertPicture(os.path.join(out, "fig6_friction_network.png"), 12, 5.4)
+        with open(os.path.join(out, "report.md"), encoding="utf-8") as f:
+            report = f.read()
+        for needle in ("## Figure 6: contact network with friction", "| μ = 0 | μ = 0.1 | μ = 0.5 |",
+                       "sliding contacts", "S_xx/S_zz falls from"):
             self.assertIn(needle, report)
 
     def test_particles_vtu_matches_particles_csv(self):
