@@ -2,6 +2,7 @@ add_executable(granpile_tests
   unit/architecture_test.cpp
   unit/contact/contact_law_test.cpp
   unit/contact/area_law_test.cpp
+  unit/contact/friction_test.cpp
   unit/shape/convex_polygon_test.cpp
   unit/shape/polygon_overlap_test.cpp
   unit/core/parallel_test.cpp

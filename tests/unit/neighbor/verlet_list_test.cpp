@@ -102,6 +102,35 @@ TEST(VerletList, LeavesOutPairsOfTwoFixedParticles) {
   EXPECT_EQ(list.pairs().size(), 2u);
 }
 
+TEST(VerletList, ARebuildKeepsTheSpringsOfThePairsItKeeps) {
+  // Four disks in a row; each listed pair's spring set to a number of its own. Moving disk 3
+  // away drops pair (2, 3); moving disk 0 next to disk 2 adds pair (0, 2). The rebuilt list
+  // finds the springs of the pairs it kept, and starts the new one at 0.
+  ParticleStore p;
+  for (int k = 0; k < 4; ++k) p.add({1e-3 * k, 0.0}, 0.5e-3, 1e-6, false, 1);
+  VerletList list(0.2e-3, true);
+  list.build(p);
+  ASSERT_EQ(list.pairs().size(), 3u);
+  const auto tag = [](IndexPair q) { return 10.0 * q.i + q.j; };
+  for (std::size_t k = 0; k < list.pairs().size(); ++k) {
+    list.springs()[k] = {tag(list.pairs()[k]), -tag(list.pairs()[k])};
+  }
+  p.position[3] = {10e-3, 0.0};
+  p.position[0] = {1.5e-3, 0.9e-3};
+  list.build(p);
+  bool added = false;
+  for (std::size_t k = 0; k < list.pairs().size(); ++k) {
+    const IndexPair q = list.pairs()[k];
+    EXPECT_NE(q, (IndexPair{2, 3}));
+    const bool kept = q == IndexPair{0, 1} || q == IndexPair{1, 2};
+    EXPECT_EQ(list.springs()[k].tangential, kept ? tag(q) : 0.0) << q.i << " " << q.j;
+    EXPECT_EQ(list.springs()[k].rolling, kept ? -tag(q) : 0.0);
+    added = added || q == IndexPair{0, 2};
+  }
+  EXPECT_TRUE(added);
+  ASSERT_EQ(list.springs().size(), list.pairs().size());
+}
+
 TEST(PairBlocks, EveryPairLiesInItsBlockOrTheNextOne) {
   // The threaded scatter runs even blocks at once, then odd ones: it is race-free only if a
   // pair of block b touches no particle beyond block b+1.
