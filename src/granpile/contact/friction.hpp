@@ -9,7 +9,7 @@
 ///   xi = -(mu |F_n| sign(F_t) + gamma_t v_t) / k_t,
 /// so that |F_t| = mu |F_n| (the contact slides). Where the model leaves a choice this follows
 /// LAMMPS's `pair granular ... tangential linear_history`
-/// (src/GRANULAR/gran_sub_mod_tangential.cpp): the limit takes the total normal force, dashpot
+/// (its pair_granular documentation): the limit takes the total normal force, dashpot
 /// included, in absolute value; v_t uses the full radii, the torque's lever arm is r - delta/2 (the
 /// contact point); xi starts at 0 when a contact forms and is dropped when it opens. k_t = ratio *
 /// K_n, with K_n = dF_n/d(delta) of the elastic normal force: constant for the linear law, (3/2) k
