@@ -59,8 +59,9 @@ inline ContactMotion contactMotion(const SpringMotion& m, IndexPair pair, Vec2 a
 /// The forces of a disk contact with spring `spring`: normal law, tangential spring, and
 /// (mu_r > 0) the rolling spring.
 template <class Law>
-FrictionalForce frictionalDiskForce(const Law& law, const FrictionStep& f, IndexPair pair, Vec2 n,
-                                    double overlap, ContactSpring spring, const ParticleStore& p) {
+[[gnu::always_inline]] inline FrictionalForce frictionalDiskForce(
+    const Law& law, const FrictionStep& f, IndexPair pair, Vec2 n, double overlap,
+    ContactSpring spring, const ParticleStore& p) {
   const Vec2 t = perpendicular(n);
   const double ri = p.radius[pair.i], rj = p.radius[pair.j];
   const Vec2 dv = p.velocity[pair.j] - p.velocity[pair.i];
