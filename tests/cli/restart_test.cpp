@@ -79,7 +79,10 @@ int waitStatus(pid_t pid) {
   return status;
 }
 
-class Restart : public CliTest {};
+class Restart : public CliTest {
+ protected:
+  void killAndResume(const std::string& scenarioText);
+};
 
 TEST_F(Restart, BlowUpAbortsWithReasonOutputsAndALoadableCheckpoint) {
   // A time step 20x the stability limit, let through on purpose.
@@ -103,7 +106,17 @@ TEST_F(Restart, BlowUpAbortsWithReasonOutputsAndALoadableCheckpoint) {
 }
 
 TEST_F(Restart, KilledAndResumedRunEndsBitForBitLikeTheUninterruptedOne) {
-  const fs::path scenario = write("slow.toml", kSlowPile);
+  killAndResume(kSlowPile);
+}
+
+// With friction the contacts' springs are part of the state: a resumed run finds them as the
+// killed one left them.
+TEST_F(Restart, AKilledAndResumedFrictionalRunEndsBitForBitLikeTheUninterruptedOne) {
+  killAndResume(std::string(kSlowPile) + "[contact]\nfriction = 0.5\n");
+}
+
+void Restart::killAndResume(const std::string& scenarioText) {
+  const fs::path scenario = write("slow.toml", scenarioText);
   ASSERT_EQ(granpile("run " + scenario.string() + " --out " + (dir_ / "whole").string()).status, 0);
 
   // Killed at a random moment once a first checkpoint exists (start-up takes much longer under
