@@ -4,6 +4,8 @@
 //   timeToStatic/<law>_<method>/L  wall time from rest to a residual of 1e-6 (MD, FIRE) or 1e-10
 //                                 (Newton)
 //   factorise/<kind>/L             Newton's sparse Cholesky factorisation of the pile's Hessian
+//   fields/<kernel>/L              the coarse-grained fields of the static pile (Newton's), width
+//                                 2 d0 on a grid of d0/2
 
 #include <benchmark/benchmark.h>
 #include <omp.h>
@@ -13,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "granpile/analysis/coarse_grain.hpp"
 #include "granpile/energy/pile_energy.hpp"
 #include "granpile/linalg/sparse_cholesky.hpp"
 #include "granpile/neighbor/verlet_list.hpp"
@@ -100,6 +103,19 @@ void timeToStatic(benchmark::State& state, const std::string& law, const std::st
   state.counters["steps"] = static_cast<double>(steps);
 }
 
+void fields(benchmark::State& state, CgKernelKind kind) {
+  const RunOutcome o = runPlan(paperPlan("linear", state.range(0), {"relax.method=\"newton\""}));
+  const double d0 = o.plan.pile.diameter;
+  const CgKernel kernel(kind, 2.0 * d0);
+  const CgGrid grid = CgGrid::covering(o.particles, 0.5 * d0, kernel.cutoff());
+  for (auto _ : state) {
+    const CgFields f = coarseGrain(o.particles, o.contacts, kernel, grid, o.plan.world.gravity);
+    benchmark::DoNotOptimize(f.stress.data());
+  }
+  state.counters["grid_points"] = static_cast<double>(grid.size());
+  state.counters["contacts"] = static_cast<double>(o.contacts.size());
+}
+
 // The Hessian of the lattice with every touching pair closed at the stiffness of the linear law:
 // the pattern (and so the fill and the work) of every Newton iteration, and positive definite.
 void factorise(benchmark::State& state, CholeskyKind kind) {
@@ -178,6 +194,16 @@ BENCHMARK_CAPTURE(timeToStatic, hertz_fire, "hertz", "fire")
     ->Arg(100)
     ->Arg(400)
     ->Unit(benchmark::kMillisecond);
+
+BENCHMARK_CAPTURE(fields, lucy, CgKernelKind::Lucy)
+    ->Arg(100)
+    ->Arg(1000)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+BENCHMARK_CAPTURE(fields, gauss, CgKernelKind::Gauss)
+    ->Arg(1000)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
 
 }  // namespace
 }  // namespace granpile

@@ -36,6 +36,7 @@ add_library(granpile_core STATIC
   granpile/scenario/file_builder.cpp
   granpile/scenario/coarse_start.cpp
   granpile/analysis/stress.cpp
+  granpile/analysis/coarse_grain.cpp
   granpile/analysis/ensemble_profile.cpp
   granpile/analysis/pile_analysis.cpp
   granpile/analysis/radical_cells.cpp

@@ -15,6 +15,7 @@ add_executable(granpile_tests
   unit/scenario/coarse_start_test.cpp
   unit/scenario/scenario_schema_test.cpp
   unit/analysis/stress_test.cpp
+  unit/analysis/coarse_grain_test.cpp
   unit/analysis/radical_cells_test.cpp
   unit/io/atomic_file_test.cpp
   unit/io/checkpoint_test.cpp
