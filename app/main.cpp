@@ -13,6 +13,7 @@
 
 #include "ensemble_command.hpp"
 #include "exit_status.hpp"
+#include "fields_command.hpp"
 #include "granpile/core/errors.hpp"
 #include "granpile/core/thread_environment.hpp"
 #include "granpile/linalg/blas_setup.hpp"
@@ -177,6 +178,21 @@ CLI::App* addPlotCommand(CLI::App& app, PlotOptions& options) {
   return plot;
 }
 
+CLI::App* addFieldsCommand(CLI::App& app, FieldsOptions& options) {
+  CLI::App* fields = app.add_subcommand(
+      "fields", "coarse-grained continuum fields of a run folder: fields.csv, fields.vti, figures");
+  fields->add_option("RUN_DIR", options.runDir, "a folder written by 'granpile run'")->required();
+  fields->add_option("--width", options.width, "the kernel's width w, in units of d0")
+      ->capture_default_str();
+  fields->add_option("--grid", options.grid, "the grid spacing, in units of d0")
+      ->capture_default_str();
+  fields->add_option("--kernel", options.kernel, "gauss, lucy or heaviside (docs/physics.md)")
+      ->check(CLI::IsMember({"gauss", "lucy", "heaviside"}))
+      ->capture_default_str();
+  fields->add_option("--out", options.out, "folder for the fields and figures (default: RUN_DIR)");
+  return fields;
+}
+
 int plotCommand(const PlotOptions& o) {
   std::vector<std::string> args = {o.runDir, "--row", std::to_string(o.row)};
   if (!o.field.empty()) args.insert(args.end(), {"--field", o.field});
@@ -206,10 +222,12 @@ int main(int argc, char** argv) {
   RunOptions runOptions;
   ReproduceOptions reproduceOptions;
   PlotOptions plotOptions;
+  FieldsOptions fieldsOptions;
   EnsembleOptions ensembleOptions;
   const CLI::App* run = addRunCommand(app, runOptions);
   const CLI::App* reproduce = addReproduceCommand(app, reproduceOptions);
   addPlotCommand(app, plotOptions);
+  const CLI::App* fields = addFieldsCommand(app, fieldsOptions);
   const CLI::App* ensemble = addEnsembleCommand(app, ensembleOptions);
   try {
     app.parse(argc, argv);
@@ -222,6 +240,7 @@ int main(int argc, char** argv) {
     if (*run) return runCommand(runOptions);
     if (*ensemble) return ensembleCommand(ensembleOptions);
     if (*reproduce) return runReproduce(reproduceOptions);
+    if (*fields) return fieldsCommand(fieldsOptions);
     return plotCommand(plotOptions);
   } catch (const InputError& e) {
     fmt::print(stderr, "granpile: error: {}\n", printable(e.what()));

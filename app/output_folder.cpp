@@ -18,9 +18,9 @@ namespace fs = std::filesystem;
 
 // What `granpile run`, `ensemble` and `plot` write into a run folder (docs/outputs.md).
 const std::set<std::string> kRunFiles = {
-    "particles.csv",     "contacts.csv",         "rows.csv",     "particles.vtu",
-    "contacts.vtu",      "polygons.vtu",         "summary.json", "checkpoint.gpck",
-    "ensemble_rows.csv", "ensemble_summary.json"};
+    "particles.csv",     "contacts.csv",          "rows.csv",     "particles.vtu",
+    "contacts.vtu",      "polygons.vtu",          "summary.json", "checkpoint.gpck",
+    "ensemble_rows.csv", "ensemble_summary.json", "fields.csv",   "fields.vti"};
 
 bool isRunFile(const fs::directory_entry& entry);
 

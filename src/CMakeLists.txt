@@ -34,6 +34,7 @@ add_library(granpile_core STATIC
   granpile/scenario/friction_plan.cpp
   granpile/scenario/file_plan.cpp
   granpile/scenario/file_builder.cpp
+  granpile/scenario/run_folder.cpp
   granpile/scenario/coarse_start.cpp
   granpile/analysis/stress.cpp
   granpile/analysis/coarse_grain.cpp
@@ -44,6 +45,7 @@ add_library(granpile_core STATIC
   granpile/io/input_file.cpp
   granpile/io/rows_csv_reader.cpp
   granpile/io/grains_csv_reader.cpp
+  granpile/io/csv_columns.cpp
   granpile/io/csv_tables.cpp
   granpile/io/vtk_files.cpp
   granpile/io/checkpoint.cpp

@@ -39,6 +39,7 @@ add_executable(granpile_tests
   cli/cli_test.cpp
   cli/bad_scenarios_test.cpp
   cli/grains_file_test.cpp
+  cli/fields_test.cpp
   cli/restart_test.cpp
   cli/disorder_test.cpp
   cli/run_outputs_test.cpp

@@ -62,4 +62,27 @@ void writeEnsembleRowsCsv(TextStream& out, const EnsembleProfile& e) {
   }
 }
 
+namespace {
+Stress2 scaled(const Stress2& s, double k) {
+  return {k * s.xx, k * s.zz, k * s.xz, k * s.zx};
+}
+}  // namespace
+
+void writeFieldsCsv(TextStream& out, const CgFields& f, double stressScale) {
+  auto it = out.it();
+  fmt::format_to(it,
+                 "x,z,density,packing,Sxx,Szz,Sxz,Szx,Smax,Smin,phi_deg,Fxx,Fzz,Fxz,bx,bz,"
+                 "balance_x,balance_z\n");
+  for (long k = 0; k < f.grid.size(); ++k) {
+    const Vec2 x = f.grid.point(k);
+    const Stress2 s = scaled(f.stress[k], stressScale);
+    const PrincipalStress q = principalAxes(s);
+    const Tensor2& F = f.fabric[k];
+    fmt::format_to(it, "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", x.x, x.z,
+                   f.density[k], f.packing[k], s.xx, s.zz, s.xz, s.zx, q.max, q.min, q.phiDeg, F.xx,
+                   F.zz, F.xz, f.support[k].x, f.support[k].z, f.balance[k].x, f.balance[k].z);
+    out.pass();
+  }
+}
+
 }  // namespace granpile

@@ -3,6 +3,7 @@
 
 #include <span>
 
+#include "granpile/analysis/coarse_grain.hpp"
 #include "granpile/analysis/ensemble_profile.hpp"
 #include "granpile/analysis/pile_analysis.hpp"
 #include "granpile/contact/contact.hpp"
@@ -24,5 +25,10 @@ void writeRowsCsv(TextStream& out, const ParticleStore& particles, const PileAna
 /// ensemble_rows.csv: row,index,X (the mean), then for each of Sxx, Szz, Sxz, Szx, Smax, Smin, phi
 /// its _mean, _sd and _se, one line per grain.
 void writeEnsembleRowsCsv(TextStream& out, const EnsembleProfile& profile);
+
+/// fields.csv: one row per grid point, row by row from the lowest: x, z (m), density (kg/m^2),
+/// packing, the stress as S = sigma `stressScale` (Sxx, Szz, Sxz, Szx, Smax, Smin, phi_deg), the
+/// mean fabric (Fxx, Fzz, Fxz), the support bx, bz and the momentum-balance residual (N/m^2).
+void writeFieldsCsv(TextStream& out, const CgFields& fields, double stressScale);
 
 }  // namespace granpile

@@ -164,4 +164,46 @@ void writeContactsVtu(TextStream& out, const ParticleStore& p, std::span<const C
   footer(out);
 }
 
+void writeFieldsVti(TextStream& out, const CgFields& f, double k) {
+  const Out it = out.it();
+  const CgGrid& g = f.grid;
+  const auto n = static_cast<std::size_t>(g.size());
+  fmt::format_to(it,
+                 "<?xml version=\"1.0\"?>\n"
+                 "<VTKFile type=\"ImageData\" version=\"1.0\" byte_order=\"LittleEndian\">\n"
+                 "<ImageData WholeExtent=\"0 {0} 0 {1} 0 0\" Origin=\"{2} {3} 0\" "
+                 "Spacing=\"{4} {4} 1\">\n<Piece Extent=\"0 {0} 0 {1} 0 0\">\n"
+                 "<PointData Scalars=\"density\">\n",
+                 g.nx - 1, g.nz - 1, g.origin.x, g.origin.z, g.spacing);
+  dataArray(out, "Float64", "density", 1, n,
+            [&](std::size_t i, Out o) { fmt::format_to(o, "{}", f.density[i]); });
+  dataArray(out, "Float64", "packing", 1, n,
+            [&](std::size_t i, Out o) { fmt::format_to(o, "{}", f.packing[i]); });
+  dataArray(out, "Float64", "stress", 9, n, [&](std::size_t i, Out o) {
+    const Stress2& s = f.stress[i];
+    fmt::format_to(o, "{} {} 0 {} {} 0 0 0 0", k * s.xx, k * s.xz, k * s.zx, k * s.zz);
+  });
+  const auto principal = [&](std::size_t i) {
+    const Stress2& s = f.stress[i];
+    return principalAxes({k * s.xx, k * s.zz, k * s.xz, k * s.zx});
+  };
+  dataArray(out, "Float64", "Smax", 1, n,
+            [&](std::size_t i, Out o) { fmt::format_to(o, "{}", principal(i).max); });
+  dataArray(out, "Float64", "Smin", 1, n,
+            [&](std::size_t i, Out o) { fmt::format_to(o, "{}", principal(i).min); });
+  dataArray(out, "Float64", "phi_deg", 1, n,
+            [&](std::size_t i, Out o) { fmt::format_to(o, "{}", principal(i).phiDeg); });
+  dataArray(out, "Float64", "fabric", 9, n, [&](std::size_t i, Out o) {
+    const Tensor2& F = f.fabric[i];
+    fmt::format_to(o, "{} {} 0 {} {} 0 0 0 0", F.xx, F.xz, F.xz, F.zz);
+  });
+  dataArray(out, "Float64", "support", 3, n, [&](std::size_t i, Out o) {
+    fmt::format_to(o, "{} {} 0", f.support[i].x, f.support[i].z);
+  });
+  dataArray(out, "Float64", "balance", 3, n, [&](std::size_t i, Out o) {
+    fmt::format_to(o, "{} {} 0", f.balance[i].x, f.balance[i].z);
+  });
+  fmt::format_to(it, "</PointData>\n</Piece>\n</ImageData>\n</VTKFile>\n");
+}
+
 }  // namespace granpile

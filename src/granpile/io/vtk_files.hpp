@@ -6,6 +6,7 @@
 
 #include <span>
 
+#include "granpile/analysis/coarse_grain.hpp"
 #include "granpile/analysis/pile_analysis.hpp"
 #include "granpile/contact/contact.hpp"
 #include "granpile/io/text_stream.hpp"
@@ -27,5 +28,10 @@ void writePolygonsVtu(TextStream& out, const ParticleStore& particles,
 /// normal force fn and the overlap as cell data.
 void writeContactsVtu(TextStream& out, const ParticleStore& particles,
                       std::span<const Contact> contacts);
+
+/// fields.vti: the grid as VTK image data (x, z, 0 as in the .vtu files) with point data
+/// `density`, `packing`, `stress` (S = sigma `stressScale`, 9 components as particles.vtu's),
+/// `Smax`, `Smin`, `phi_deg`, `fabric` (9 components), `support` and `balance` (3 components).
+void writeFieldsVti(TextStream& out, const CgFields& fields, double stressScale);
 
 }  // namespace granpile

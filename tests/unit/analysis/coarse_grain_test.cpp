@@ -120,3 +120,68 @@ TEST(CoarseGrain, TheSupportIntegratesToTheWeightAndTheStressToTheVirial) {
 
 }  // namespace
 }  // namespace granpile
+
+namespace granpile {
+namespace {
+
+// The paper's linear L = 100 pile, static by Newton.
+const RunOutcome& paperPile() {
+  static const RunOutcome o = runPlan(
+      planRun(parseScenarioFile(std::string(GRANPILE_SOURCE_DIR) + "/scenarios/paper/linear.toml",
+                                {"relax.method=\"newton\"", "relax.residual=1e-10"})));
+  return o;
+}
+
+// S_zz of the coarse field at (x, z) with a Lucy kernel of width w.
+double coarseSzz(const RunOutcome& o, double w, Vec2 at) {
+  const double d0 = o.plan.pile.diameter;
+  const CgKernel kernel(CgKernelKind::Lucy, w * d0);
+  CgGrid grid;
+  grid.origin = at;
+  grid.spacing = d0;
+  grid.nx = grid.nz = 1;
+  const CgFields f = coarseGrain(o.particles, o.contacts, kernel, grid, o.plan.world.gravity);
+  double weight = 0.0;
+  for (std::size_t i = 0; i < o.particles.size(); ++i) {
+    if (!o.particles.isFixed(i)) weight += o.particles.mass[i] * o.plan.world.gravity;
+  }
+  return f.stress[0].zz * 100.0 * d0 / weight;  // S = sigma l / (m g), l = L d0
+}
+
+TEST(CoarseGrain, TheFieldPlateausAsTheWidthGrowsFromOneToThreeDiameters) {
+  // Inside the pile S_zz changes on the scale of the pile, not of a grain: widths from 1 to 3 d0
+  // give the same field within 0.5 % (measured: 0.3 %).
+  const RunOutcome& o = paperPile();
+  const double d0 = o.plan.pile.diameter;
+  for (const Vec2 at : {Vec2{0.0, 8.0 * d0}, Vec2{-15.0 * d0, 5.0 * d0}}) {
+    const double mid = coarseSzz(o, 2.0, at);
+    for (const double w : {1.0, 1.5, 3.0}) EXPECT_NEAR(coarseSzz(o, w, at), mid, 5e-3 * mid) << w;
+  }
+}
+
+TEST(CoarseGrain, AtTheBottomItIsTheGrainsStressAveragedOverAWidth) {
+  // At row 1's height the kernel (w = 2 d0, cut at 4 d0) takes the fixed row and rows 1 to 4:
+  // the field, over the share of the plane the grains' lattice cells fill there (the kernel
+  // reaches below the base), is the kernel's average of the grains' S_zz (Eq. 3) within 2 %
+  // (measured: 1.4 %); the contacts' stress is spread along their branches instead of kept at
+  // the grains' centres.
+  const RunOutcome& o = paperPile();
+  const double d0 = o.plan.pile.diameter;
+  const double z1 = 0.5 * std::sqrt(3.0) * d0;
+  const CgKernel kernel(CgKernelKind::Lucy, 2.0 * d0);
+  for (const double x : {-30.0, -15.0, 0.0}) {
+    const Vec2 at{x * d0, z1};
+    double cells = 0.0, sum = 0.0, weights = 0.0;
+    for (std::size_t i = 0; i < o.particles.size(); ++i) {
+      const double phi = kernel.at(lengthSquared(o.particles.position[i] - at));
+      cells += phi * o.analysis.volume[i];
+      sum += phi * o.analysis.stress[i].zz;
+      weights += phi;
+    }
+    const double averaged = sum / weights;
+    EXPECT_NEAR(coarseSzz(o, 2.0, at) / cells, averaged, 0.02 * averaged) << x;
+  }
+}
+
+}  // namespace
+}  // namespace granpile
