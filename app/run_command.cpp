@@ -136,8 +136,9 @@ int runAndWrite(RunPlan run, OutputFolder& folder, const CheckpointPolicy& polic
   }
   writeRunOutputs(folder.staging(), outcome);
   folder.commit();
-  progress.phase(fmt::format("wrote {}/{{particles,contacts,rows}}.csv, *.vtu and summary.json",
-                             folder.path().string()));
+  progress.phase(fmt::format("wrote {}/{{particles,contacts,rows{}}}.csv, *.vtu{} and summary.json",
+                             folder.path().string(), plan.spec.fields.width ? ",fields" : "",
+                             plan.spec.fields.width ? ", fields.vti" : ""));
   return status;
 }
 

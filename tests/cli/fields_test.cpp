@@ -49,6 +49,43 @@ TEST_F(Fields, ARunFoldersFieldsBalanceItsWeightAndAreWrittenForParaView) {
   EXPECT_LT(worst, 1e-9 * rhoMax * 9.81);
 }
 
+// The table of fields.csv as numbers.
+std::vector<std::vector<double>> fieldsTable(const fs::path& file) {
+  std::istringstream csv(readFile(file));
+  std::string line;
+  std::getline(csv, line);
+  std::vector<std::vector<double>> rows;
+  while (std::getline(csv, line)) {
+    std::vector<double> v;
+    std::stringstream cells(line);
+    for (std::string cell; std::getline(cells, cell, ',');) v.push_back(std::stod(cell));
+    rows.push_back(v);
+  }
+  return rows;
+}
+
+TEST_F(Fields, AScenariosFieldsTableGivesTheFieldsOfItsEnd) {
+  const fs::path scenario =
+      write("pile.toml", "[pile]\nL = 20\n[fields]\nwidth = 1.5\nkernel = \"gauss\"\n");
+  ASSERT_EQ(granpile("run " + scenario.string() + " --out " + (dir_ / "run").string()).status, 0);
+  ASSERT_EQ(granpile("fields " + (dir_ / "run").string() + " --width 1.5 --kernel gauss --out " +
+                     (dir_ / "after").string())
+                .status,
+            0);
+  const auto during = fieldsTable(dir_ / "run/fields.csv");
+  const auto after = fieldsTable(dir_ / "after/fields.csv");
+  ASSERT_EQ(during.size(), after.size());
+  // The same state, read back from its files with every digit; masses recomputed from the
+  // scenario's density may differ in their last bit.
+  for (std::size_t k = 0; k < during.size(); ++k) {
+    for (std::size_t c = 0; c < 14; ++c) {
+      EXPECT_NEAR(during[k][c], after[k][c], 1e-12 * std::max(1.0, std::abs(during[k][c])))
+          << k << " " << c;
+    }
+  }
+  EXPECT_TRUE(fs::exists(dir_ / "run/fields.vti"));
+}
+
 TEST_F(Fields, BadOptionsAndFoldersAreRefused) {
   EXPECT_EQ(granpile("fields " + (dir_ / "none").string()).status, 2);
   const fs::path scenario = write("pile.toml", "[pile]\nL = 10\n");

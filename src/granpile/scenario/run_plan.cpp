@@ -155,6 +155,9 @@ void checkConsistency(const ScenarioSpec& s, const PlanChecker& c) {
            "contradicts another contact damping key: give only one of contact.damping, "
            "contact.viscosity, contact.restitution, contact.damping_ratio");
   }
+  for (const char* key : {"fields.grid", "fields.kernel"}) {
+    if (!s.fields.width && c.given(key)) c.fail(key, "applies only with fields.width");
+  }
   if (s.relax.method != RelaxMethod::Md && c.given("gravity.ramp_time")) {
     c.fail("gravity.ramp_time",
            fmt::format("has no meaning for relax.method = \"{}\", which minimises the energy "

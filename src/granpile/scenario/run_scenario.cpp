@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "granpile/analysis/coarse_grain.hpp"
 #include "granpile/analysis/radical_cells.hpp"
 #include "granpile/core/parallel.hpp"
 #include "granpile/io/atomic_file.hpp"
@@ -220,6 +221,19 @@ nlohmann::json summaryJson(const RunOutcome& o) {
   };
 }
 
+namespace {
+// [fields]: the coarse-grained fields of the final state, in the units of S.
+CgFields endFields(const RunOutcome& o, double& stressScale) {
+  const FieldsSection& spec = o.plan.spec.fields;
+  const double d0 = o.plan.pile.diameter;
+  const CgKernel kernel(spec.kernel, *spec.width * d0);
+  const CgGrid grid = CgGrid::covering(o.particles, spec.grid * d0, kernel.cutoff());
+  const PileFrame frame = pileFrame(o.particles, d0, o.plan.world.referenceGravity());
+  stressScale = frame.width / frame.mobileWeight;
+  return coarseGrain(o.particles, o.contacts, kernel, grid, o.plan.world.gravity);
+}
+}  // namespace
+
 void writeRunOutputs(const std::filesystem::path& dir, const RunOutcome& o, RunFiles which) {
   using Text = std::function<void(TextStream&)>;
   std::vector<std::pair<const char*, Text>> files = {
@@ -234,6 +248,15 @@ void writeRunOutputs(const std::filesystem::path& dir, const RunOutcome& o, RunF
          [&](TextStream& out) { writeParticlesVtu(out, o.particles, o.analysis); }},
         {"contacts.vtu", [&](TextStream& out) { writeContactsVtu(out, o.particles, o.contacts); }},
     };
+  CgFields fields;
+  double stressScale = 0.0;
+  if (which == RunFiles::All && o.plan.spec.fields.width) {
+    fields = endFields(o, stressScale);
+    files.emplace_back("fields.csv",
+                       [&](TextStream& out) { writeFieldsCsv(out, fields, stressScale); });
+    files.emplace_back("fields.vti",
+                       [&](TextStream& out) { writeFieldsVti(out, fields, stressScale); });
+  }
   if (which == RunFiles::All && !o.particles.shapes.empty()) {
     files.emplace_back("polygons.vtu",
                        [&](TextStream& out) { writePolygonsVtu(out, o.particles, o.analysis); });

@@ -372,6 +372,14 @@ std::vector<ScenarioKey> relaxKeys() {
        "(Luding's choice), \"voronoi\" its radical Voronoi cell (disks; ended one diameter "
        "from the grain on the surface)",
        field<&S::analysis, &AnalysisSection::volume>()},
+      {"fields.width", KeyType::Number, "d0", positive(), "-",
+       "at the end of the run, coarse-grain its state into continuum fields with a kernel of "
+       "this width (fields.csv, fields.vti; docs/physics.md); unset: none",
+       field<&S::fields, &FieldsSection::width>()},
+      {"fields.grid", KeyType::Number, "d0", positive(), "0.5", "the fields' grid spacing",
+       field<&S::fields, &FieldsSection::grid>()},
+      {"fields.kernel", KeyType::Text, "-", oneOf({"gauss", "lucy", "heaviside"}), "\"lucy\"",
+       "the coarse-graining kernel (docs/physics.md)", field<&S::fields, &FieldsSection::kernel>()},
   };
 }
 

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "granpile/analysis/cg_kernel.hpp"
 #include "granpile/relax/relax_settings.hpp"
 #include "granpile/shape/convex_polygon.hpp"
 
@@ -117,6 +118,13 @@ struct AnalysisSection {
   StressVolume volume = StressVolume::Lattice;
 };
 
+/// [fields]: the coarse-grained fields at the end of the run (analysis/coarse_grain.hpp).
+struct FieldsSection {
+  std::optional<double> width;  ///< w in d0; unset: no fields
+  double grid = 0.5;            ///< grid spacing in d0
+  CgKernelKind kernel = CgKernelKind::Lucy;
+};
+
 /// A whole scenario.
 struct ScenarioSpec {
   std::string name = "pile";  ///< free text, echoed in summary.json
@@ -126,6 +134,7 @@ struct ScenarioSpec {
   RelaxSection relax;
   DisorderSection disorder;
   AnalysisSection analysis;
+  FieldsSection fields;
   /// Where each key that was set came from: "file.toml:12" or "--set". Used in error messages.
   std::map<std::string, std::string> origin;
   std::string source;                  ///< the scenario file's path (or a stand-in name)

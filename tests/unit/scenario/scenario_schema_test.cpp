@@ -83,8 +83,8 @@ TEST(ScenarioSchema, EnumeratedKeysTakeTheirChoicesOnly) {
     }
   }
   // pile.builder, pile.shape, pile.polygon_size, relax.method, relax.factorisation,
-  // disorder.distribution, disorder.mass, disorder.protocol, analysis.volume
-  EXPECT_EQ(checked, 9);
+  // disorder.distribution, disorder.mass, disorder.protocol, analysis.volume, fields.kernel
+  EXPECT_EQ(checked, 10);
 }
 
 }  // namespace
