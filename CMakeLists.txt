@@ -6,6 +6,8 @@ option(GRANPILE_BUILD_BENCHMARKS "Build the granpile_bench binary" OFF)
 option(GRANPILE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(GRANPILE_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(GRANPILE_FUZZ "Build the libFuzzer target (clang only; implies the sanitizers)" OFF)
+set(GRANPILE_PYTHON AUTO CACHE STRING
+    "Build the Python module (pybind11): AUTO where pybind11 is found, ON, OFF")
 
 if(GRANPILE_FUZZ AND NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   message(FATAL_ERROR "GRANPILE_FUZZ needs clang (libFuzzer); configure with -DCMAKE_CXX_COMPILER=clang++")
@@ -17,6 +19,9 @@ include(cmake/Dependencies.cmake)
 
 add_subdirectory(src)
 add_subdirectory(app)
+if(GRANPILE_PYTHON_FOUND)
+  add_subdirectory(bindings)
+endif()
 
 if(GRANPILE_BUILD_TESTS)
   enable_testing()

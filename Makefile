@@ -10,7 +10,7 @@ build:
 	cmake --preset release
 	cmake --build --preset release -j $(JOBS)
 
-SOURCES = $(shell find src app tests bench fuzz -name '*.cpp' -o -name '*.hpp')
+SOURCES = $(shell find src app bindings tests bench fuzz -name '*.cpp' -o -name '*.hpp')
 
 # Formatting (.clang-format), the whole suite optimised (gcc), then the C++ tests again built by
 # clang under AddressSanitizer and UBSan, and a first round of fuzzing.

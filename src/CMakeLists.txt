@@ -64,5 +64,9 @@ target_link_libraries(granpile_core PUBLIC fmt::fmt nlohmann_json::nlohmann_json
                                      SuiteSparse::SuiteSparseConfig LAPACK::LAPACK BLAS::BLAS
                                      CGAL::CGAL)
 target_compile_definitions(granpile_core PUBLIC GRANPILE_VERSION="${PROJECT_VERSION}")
+# The Python module links the library into a shared object.
+if(GRANPILE_PYTHON_FOUND)
+  set_target_properties(granpile_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endif()
 granpile_set_warnings(granpile_core)
 granpile_set_sanitizers(granpile_core)

@@ -62,3 +62,13 @@ add_test(NAME python.outputs
          WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
 set_tests_properties(python.outputs PROPERTIES
                      ENVIRONMENT "GRANPILE_BINARY=$<TARGET_FILE:granpile>;PYTHONDONTWRITEBYTECODE=1")
+
+# The Python module (bindings/), with pytest, where it is built.
+if(TARGET granpile_python)
+  add_test(NAME python.module
+           COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider test_module.py
+           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python.module PROPERTIES
+                       ENVIRONMENT "GRANPILE_BINARY=$<TARGET_FILE:granpile>;PYTHONPATH=${CMAKE_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1"
+                       TIMEOUT 600)
+endif()
