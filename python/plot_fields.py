@@ -31,8 +31,9 @@ def read_fields(path):
     return xs, zs, {n: v.reshape(shape) for n, v in columns.items()}
 
 
-def draw(folder, out, diameter):
-    xs, zs, f = read_fields(os.path.join(out, "fields.csv"))
+def draw(fields_csv, out, diameter):
+    """fields.png in `out` from the fields.csv at `fields_csv`; returns its path."""
+    xs, zs, f = read_fields(fields_csv)
     inside = f["packing"] > INSIDE
     extent = [xs[0] / diameter, xs[-1] / diameter, zs[0] / diameter, zs[-1] / diameter]
     fig, axes = plt.subplots(3, 1, figsize=(11, 12), layout="constrained")
@@ -70,7 +71,7 @@ def main(argv):
     out = args.out or args.run_dir
     with open(os.path.join(args.run_dir, "summary.json"), encoding="utf-8") as f:
         diameter = json.load(f)["scenario"]["pile"]["d0"]
-    for path in draw(args.run_dir, out, diameter):
+    for path in draw(os.path.join(out, "fields.csv"), out, diameter):
         print(f"granpile fields: wrote {path}", file=sys.stderr)
     return 0
 

@@ -1,6 +1,6 @@
 """granpile plot: figures of one run folder (contact network, row profiles, principal axes,
-and with --field a stress map), or of an ensemble folder (plot_ensemble.py). Reads only the
-documented output files."""
+the coarse-grained fields where the run wrote them, and with --field a stress map), or of an
+ensemble folder (plot_ensemble.py). Reads only the documented output files."""
 
 import argparse
 import os
@@ -12,6 +12,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 import granpile_figures as figures  # noqa: E402
 import plot_ensemble  # noqa: E402
+import plot_fields  # noqa: E402
 from granpile_run import Run, RunFolderError  # noqa: E402
 
 
@@ -77,6 +78,10 @@ def draw(args):
         figures.draw_delta_field(fig, ax, run, Run(args.reference))
         ax.set_title(f"S_zz minus that of {args.reference}")
         written += figures.save(fig, os.path.join(out, "delta_Szz"))
+
+    fields = os.path.join(args.run_dir, "fields.csv")  # a scenario's [fields]
+    if os.path.isfile(fields):
+        written += plot_fields.draw(fields, out, run.diameter)
 
     if args.field:
         fig, ax = plt.subplots(figsize=(10, 5), layout="constrained")

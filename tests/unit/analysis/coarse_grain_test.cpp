@@ -118,6 +118,30 @@ TEST(CoarseGrain, TheSupportIntegratesToTheWeightAndTheStressToTheVirial) {
   }
 }
 
+TEST(CoarseGrain, AlongALineAboveTheBaseSzzIntegratesToTheWeight) {
+  // The vertical force across a horizontal line is the integral of sigma_zz along it. Between
+  // the fixed row (z = 0) and row 1 (z1 = sqrt(3)/2 d0), with a kernel narrower than half that
+  // gap, every contact of row 1 with the base crosses the line and nothing else reaches it: the
+  // integral is the whole weight (a wider kernel spreads the line over several rows). The sum
+  // over points d0/160 apart stands for the integral (at d0/40: within 4.8e-8).
+  const RunOutcome& o = staticPile();
+  const double d0 = o.plan.pile.diameter, g = o.plan.world.gravity;
+  double weight = 0.0;
+  for (std::size_t i = 0; i < o.particles.size(); ++i) {
+    if (!o.particles.isFixed(i)) weight += o.particles.mass[i] * g;
+  }
+  const CgKernel kernel(CgKernelKind::Lucy, 0.2 * d0);  // cut off at 0.4 d0
+  CgGrid line;
+  line.spacing = d0 / 160.0;
+  line.origin = {-12.0 * d0, 0.25 * std::sqrt(3.0) * d0};
+  line.nx = 24 * 160 + 1;
+  line.nz = 1;
+  const CgFields f = coarseGrain(o.particles, o.contacts, kernel, line, g);
+  double flux = 0.0;
+  for (const Stress2& s : f.stress) flux += s.zz * line.spacing;
+  EXPECT_NEAR(flux, weight, 1e-9 * weight);
+}
+
 }  // namespace
 }  // namespace granpile
 
