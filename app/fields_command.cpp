@@ -3,11 +3,13 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <exception>
 #include <filesystem>
 #include <map>
 
 #include "granpile/analysis/coarse_grain.hpp"
 #include "granpile/core/errors.hpp"
+#include "granpile/core/parallel.hpp"
 #include "granpile/io/atomic_file.hpp"
 #include "granpile/io/csv_tables.hpp"
 #include "granpile/io/vtk_files.hpp"
@@ -55,14 +57,26 @@ int fieldsCommand(const FieldsOptions& o) {
              s.particles.size(), s.contacts.size(), grid.nx, grid.nz, o.kernel, o.width, seconds);
   fs::create_directories(out);
   const double scale = s.width / s.mobileWeight;  // S = sigma l / (m g), as rows.csv's
-  writeFileAtomically(out / "fields.csv", [&](std::ostream& stream) {
-    TextStream text(stream);
-    writeFieldsCsv(text, f, scale);
+  // Formatting the numbers is most of the time: the two files on two threads. An exception may
+  // not leave an OpenMP thread, so each task keeps its own.
+  std::exception_ptr failures[2];
+  parallelTasks(2, [&](int k) {
+    try {
+      writeFileAtomically(out / (k == 0 ? "fields.csv" : "fields.vti"), [&](std::ostream& s) {
+        TextStream text(s);
+        if (k == 0) {
+          writeFieldsCsv(text, f, scale);
+        } else {
+          writeFieldsVti(text, f, scale);
+        }
+      });
+    } catch (...) {
+      failures[k] = std::current_exception();
+    }
   });
-  writeFileAtomically(out / "fields.vti", [&](std::ostream& stream) {
-    TextStream text(stream);
-    writeFieldsVti(text, f, scale);
-  });
+  for (const std::exception_ptr& failure : failures) {
+    if (failure) std::rethrow_exception(failure);
+  }
   fmt::print(stderr, "granpile: wrote {} and {}\n", (out / "fields.csv").string(),
              (out / "fields.vti").string());
   return runPythonScript("plot_fields.py", {dir.string(), "--out", out.string()});

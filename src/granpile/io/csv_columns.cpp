@@ -36,7 +36,9 @@ CsvColumns readCsvColumns(const std::filesystem::path& path, std::string_view wh
                           const std::vector<std::string>& required) {
   CsvColumns table;
   table.file = path.string();
-  std::istringstream in(readInputFile(path, what));
+  // A run's tables grow with its pile (particles.csv of the L = 1000 pile: 28 MB).
+  constexpr std::size_t kMaxTableBytes = std::size_t{1} << 32;
+  std::istringstream in(readInputFile(path, what, kMaxTableBytes));
   std::string text;
   if (!std::getline(in, text)) throw InputError(fmt::format("{}: empty {}", table.file, what));
   const std::vector<std::string> names = cellsOf(text);
