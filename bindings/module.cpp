@@ -2,6 +2,7 @@
 // by the same code as the command; a run releases the GIL; a result's arrays are read-only NumPy
 // views of the result's own vectors, which they keep alive.
 
+#include <pybind11/eval.h>
 #include <pybind11/functional.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -19,6 +20,7 @@
 #include "granpile/core/errors.hpp"
 #include "granpile/scenario/run_scenario.hpp"
 #include "granpile/scenario/scenario_parser.hpp"
+#include "granpile/scenario/scenario_schema.hpp"
 #include "scenario_text.hpp"
 
 namespace py = pybind11;
@@ -118,6 +120,22 @@ py::dict rowsOf(const Outcome& o, const py::object& owner) {
   d["Smin"] = view(&principal->min, n, q, owner);
   d["phi_deg"] = view(&principal->phiDeg, n, q, owner);
   return d;
+}
+
+// The scenario key an InputError's message names: the first word after its "where: " that is a
+// key ("file.toml:3:5: pile.L must be ...", "<dict>: unknown key 'pile.size'"), or None.
+py::object keyNamedIn(const std::string& message) {
+  std::string word;
+  for (std::size_t k = 0; k <= message.size(); ++k) {
+    const char c = k < message.size() ? message[k] : ' ';
+    if (c == ' ' || c == '\'' || c == ',') {
+      if (findScenarioKey(word) != nullptr) return py::str(word);
+      word.clear();
+    } else {
+      word += c;
+    }
+  }
+  return py::none();
 }
 
 // Runs a scenario with the GIL released; `progress` (if any) is called with each check's step,
@@ -236,12 +254,23 @@ py::dict fieldsOf(const Outcome& o, double width, double grid, const std::string
 PYBIND11_MODULE(granpile, m) {
   using namespace granpile;
   m.doc() = "granpile: static granular piles in 2D, from Python (docs/python.md)";
-  static py::exception<InputError> inputError(m, "InputError", PyExc_ValueError);
+  // InputError(message): a ValueError whose `key` is the scenario key the message names (None
+  // where it names a file or an option instead).
+  py::exec(R"(
+class InputError(ValueError):
+    """A bad scenario or input file: the message names the key (or file and line)."""
+    def __init__(self, message, key=None):
+        super().__init__(message)
+        self.key = key
+)",
+           m.attr("__dict__"));
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
     } catch (const InputError& e) {
-      inputError(e.what());
+      const py::object error =
+          py::module_::import("granpile").attr("InputError")(e.what(), keyNamedIn(e.what()));
+      PyErr_SetObject(error.get_type().ptr(), error.ptr());
     } catch (const OutputError& e) {
       PyErr_SetString(PyExc_OSError, e.what());
     }

@@ -55,15 +55,18 @@ def test_a_dict_is_the_same_scenario_as_its_file(scenario_file):
 
 
 def test_bad_scenarios_are_python_exceptions_naming_the_key(tmp_path):
-    with pytest.raises(granpile.InputError, match="pile.L must be in"):
+    with pytest.raises(granpile.InputError, match="pile.L must be in") as error:
         granpile.Scenario.from_dict({"pile": {"L": 2}})
+    assert error.value.key == "pile.L"
     with pytest.raises(granpile.InputError, match="unknown key 'pile.size'"):
         granpile.Scenario.from_dict({"pile": {"size": 10}})
-    with pytest.raises(granpile.InputError, match="relax.method"):
+    with pytest.raises(granpile.InputError, match="relax.method") as error:
         granpile.run(granpile.Scenario.from_dict({"contact": {"friction": 0.5},
                                                   "relax": {"method": "newton"}}))
-    with pytest.raises(granpile.InputError, match="missing.toml"):
+    assert error.value.key == "relax.method"
+    with pytest.raises(granpile.InputError, match="missing.toml") as error:
         granpile.Scenario.from_file(str(tmp_path / "missing.toml"))
+    assert error.value.key is None
     with pytest.raises(TypeError, match="pile.L"):
         granpile.Scenario.from_dict({"pile": {"L": object()}})
     assert issubclass(granpile.InputError, ValueError)
