@@ -21,6 +21,8 @@ import sys
 
 import numpy as np
 
+from lammps_dump import last_snapshot
+
 D, SPEED, STIFFNESS, DENSITY, THICKNESS = 1.5e-3, 0.1, 1e4, 3773.0, 1.5e-3
 GAP = 1e-7
 
@@ -68,7 +70,7 @@ def lammps(work, derived, mu, ratio, angle):
         f.write(f"1 1 {D} 1.0 0.0 0.0 0.0\n2 1 {D} 1.0 {D + GAP!r} 0.0 0.0\n\n")
         f.write(f"Velocities\n\n1 0 0 0 0 0 0\n2 {-SPEED * math.cos(angle)!r} "
                 f"{SPEED * math.sin(angle)!r} 0 0 0 0\n")
-    steps = round(derived["ramp_time"] * 0 + 8000)
+    steps = 8000  # 8 contact times at t_c/1000: the disks are apart long before
     with open(os.path.join(work, "in.pair"), "w") as f:
         f.write(f"""units si
 dimension 2
@@ -92,10 +94,7 @@ run {steps}
 """)
     subprocess.run(["lmp", "-in", "in.pair", "-log", "log.pair", "-screen", "none"], cwd=work,
                    check=True)
-    with open(os.path.join(work, "pair.dump")) as f:
-        lines = f.read().splitlines()
-    start = max(k for k, l in enumerate(lines) if l.startswith("ITEM: ATOMS")) + 1
-    rows = np.array([[float(v) for v in l.split()] for l in lines[start:]])
+    rows = last_snapshot(os.path.join(work, "pair.dump"))
     return np.column_stack([rows[:, 1], rows[:, 2], rows[:, 3] * D / 2])
 
 

@@ -25,6 +25,8 @@ import sys
 
 import numpy as np
 
+from lammps_dump import last_snapshot
+
 
 def lattice(L, d0):
     """(x, z, fixed) of the 30-degree pile: layer M holds L - 3M grains, spacing d0."""
@@ -93,11 +95,7 @@ def lammps_row1(work, grains, summary):
     s = summary["scenario"]
     d0, L = s["pile"]["d0"], s["pile"]["L"]
     mass = summary["derived"]["grain_mass"]
-    with open(os.path.join(work, "final.dump")) as f:
-        lines = f.read().splitlines()
-    # The last snapshot: after the last "ITEM: ATOMS" line.
-    start = max(k for k, l in enumerate(lines) if l.startswith("ITEM: ATOMS")) + 1
-    data = np.array([[float(v) for v in l.split()] for l in lines[start:]])
+    data = last_snapshot(os.path.join(work, "final.dump"))
     mobile = sum(1 for g in grains if not g[2])
     volume = math.sqrt(3) / 2 * d0 * d0
     scale = L * d0 / (mobile * mass * 9.81) / volume

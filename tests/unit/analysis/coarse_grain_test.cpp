@@ -54,6 +54,15 @@ TEST(CgKernel, ItsLineIntegralIsTheQuadratureOfThePointValues) {
   }
 }
 
+// The weight of a run's mobile grains, N.
+double mobileWeight(const RunOutcome& o) {
+  double weight = 0.0;
+  for (std::size_t i = 0; i < o.particles.size(); ++i) {
+    if (!o.particles.isFixed(i)) weight += o.particles.mass[i] * o.plan.world.gravity;
+  }
+  return weight;
+}
+
 // The L = 20 pile relaxed by Newton to a residual of 1e-11 of a weight.
 const RunOutcome& staticPile() {
   static const RunOutcome o = runPlan(planRun(parseScenarioText(
@@ -84,10 +93,7 @@ TEST(CoarseGrain, ObeysMomentumBalanceToRoundOffNearTheBaseToo) {
 TEST(CoarseGrain, TheSupportIntegratesToTheWeightAndTheStressToTheVirial) {
   const RunOutcome& o = staticPile();
   const double d0 = o.plan.pile.diameter, g = o.plan.world.gravity;
-  double weight = 0.0;
-  for (std::size_t i = 0; i < o.particles.size(); ++i) {
-    if (!o.particles.isFixed(i)) weight += o.particles.mass[i] * g;
-  }
+  const double weight = mobileWeight(o);
   Stress2 virial;
   for (const Contact& c : o.contacts) {
     const Vec2 l = o.particles.position[c.j] - o.particles.position[c.i], f = c.force();
@@ -126,10 +132,7 @@ TEST(CoarseGrain, AlongALineAboveTheBaseSzzIntegratesToTheWeight) {
   // over points d0/160 apart stands for the integral (at d0/40: within 4.8e-8).
   const RunOutcome& o = staticPile();
   const double d0 = o.plan.pile.diameter, g = o.plan.world.gravity;
-  double weight = 0.0;
-  for (std::size_t i = 0; i < o.particles.size(); ++i) {
-    if (!o.particles.isFixed(i)) weight += o.particles.mass[i] * g;
-  }
+  const double weight = mobileWeight(o);
   const CgKernel kernel(CgKernelKind::Lucy, 0.2 * d0);  // cut off at 0.4 d0
   CgGrid line;
   line.spacing = d0 / 160.0;
@@ -165,11 +168,7 @@ double coarseSzz(const RunOutcome& o, double w, Vec2 at) {
   grid.spacing = d0;
   grid.nx = grid.nz = 1;
   const CgFields f = coarseGrain(o.particles, o.contacts, kernel, grid, o.plan.world.gravity);
-  double weight = 0.0;
-  for (std::size_t i = 0; i < o.particles.size(); ++i) {
-    if (!o.particles.isFixed(i)) weight += o.particles.mass[i] * o.plan.world.gravity;
-  }
-  return f.stress[0].zz * 100.0 * d0 / weight;  // S = sigma l / (m g), l = L d0
+  return f.stress[0].zz * 100.0 * d0 / mobileWeight(o);  // S = sigma l / (m g), l = L d0
 }
 
 TEST(CoarseGrain, TheFieldPlateausAsTheWidthGrowsFromOneToThreeDiameters) {
