@@ -251,7 +251,7 @@ py::dict fieldsOf(const Outcome& o, double width, double grid, const std::string
 }  // namespace
 }  // namespace granpile
 
-PYBIND11_MODULE(granpile, m) {
+PYBIND11_MODULE(_granpile, m) {
   using namespace granpile;
   m.doc() = "granpile: static granular piles in 2D, from Python (docs/python.md)";
   // InputError(message): a ValueError whose `key` is the scenario key the message names (None
@@ -268,8 +268,8 @@ class InputError(ValueError):
     try {
       if (p) std::rethrow_exception(p);
     } catch (const InputError& e) {
-      const py::object error =
-          py::module_::import("granpile").attr("InputError")(e.what(), keyNamedIn(e.what()));
+      const py::object error = py::module_::import("granpile._granpile")
+                                   .attr("InputError")(e.what(), keyNamedIn(e.what()));
       PyErr_SetObject(error.get_type().ptr(), error.ptr());
     } catch (const OutputError& e) {
       PyErr_SetString(PyExc_OSError, e.what());

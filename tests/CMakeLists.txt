@@ -71,4 +71,9 @@ if(TARGET granpile_python)
   set_tests_properties(python.module PROPERTIES
                        ENVIRONMENT "GRANPILE_BINARY=$<TARGET_FILE:granpile>;PYTHONPATH=${CMAKE_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1"
                        TIMEOUT 600)
+  # pip's way to the same package (setup.py), built anew from the sources into a fresh target.
+  add_test(NAME python.pip_install
+           COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -DTARGET=${CMAKE_BINARY_DIR}/pip-target
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/python/pip_install.cmake)
+  set_tests_properties(python.pip_install PROPERTIES TIMEOUT 1800 RUN_SERIAL TRUE)
 endif()
