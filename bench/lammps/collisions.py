@@ -21,7 +21,7 @@ import sys
 
 import numpy as np
 
-from lammps_dump import last_snapshot
+from lammps_dump import last_snapshot, preamble
 
 D, SPEED, STIFFNESS, DENSITY, THICKNESS = 1.5e-3, 0.1, 1e4, 3773.0, 1.5e-3
 GAP = 1e-7
@@ -72,16 +72,7 @@ def lammps(work, derived, mu, ratio, angle):
                 f"{SPEED * math.sin(angle)!r} 0 0 0 0\n")
     steps = 8000  # 8 contact times at t_c/1000: the disks are apart long before
     with open(os.path.join(work, "in.pair"), "w") as f:
-        f.write(f"""units si
-dimension 2
-boundary f f p
-atom_style sphere
-atom_modify map array
-comm_modify vel yes
-newton off
-read_data pair.data
-set type 1 mass {mass!r}
-pair_style granular
+        f.write(preamble("pair.data", mass) + f"""pair_style granular
 pair_coeff * * hooke {STIFFNESS!r} {derived['damping']!r} tangential linear_history {ratio * STIFFNESS!r} 0.0 {mu!r} damping velocity
 neighbor 5e-4 bin
 neigh_modify delay 0 every 1 check yes

@@ -25,7 +25,7 @@ import sys
 
 import numpy as np
 
-from lammps_dump import last_snapshot
+from lammps_dump import last_snapshot, preamble
 
 
 def lattice(L, d0):
@@ -55,16 +55,7 @@ def write_inputs(summary, work, steps):
         for k, (x, z, fixed, _) in enumerate(grains):
             f.write(f"{k + 1} {2 if fixed else 1} {d0} 1.0 {x!r} {z!r} 0.0\n")
     b = der["global_damping"] * mass
-    script = f"""units si
-dimension 2
-boundary f f p
-atom_style sphere
-atom_modify map array
-comm_modify vel yes
-newton off
-read_data pile.data
-set type * mass {mass!r}
-group mobile type 1
+    script = preamble("pile.data", mass) + f"""group mobile type 1
 group fixed type 2
 pair_style granular
 pair_coeff * * hooke {der['stiffness']!r} {der['damping']!r} tangential linear_history {ratio * der['stiffness']!r} 0.0 {mu!r} damping velocity

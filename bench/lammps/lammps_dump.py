@@ -1,6 +1,22 @@
-"""The last snapshot of a LAMMPS custom dump, as rows of numbers (sorted by id)."""
+"""What the LAMMPS side-by-side scripts share: the 2D granular set-up of an input script, and the
+last snapshot of a custom dump."""
 
 import numpy as np
+
+
+def preamble(data_file, mass):
+    """The input script's start: SI units, 2D disks of atom_style sphere read from `data_file`,
+    every grain of `mass` (kg)."""
+    return f"""units si
+dimension 2
+boundary f f p
+atom_style sphere
+atom_modify map array
+comm_modify vel yes
+newton off
+read_data {data_file}
+set type * mass {mass!r}
+"""
 
 
 def last_snapshot(path):

@@ -367,6 +367,12 @@ std::vector<ScenarioKey> relaxKeys() {
        "checks under full gravity and E_kin + E_pot has not fallen by 1e-12 of E_pot: the pile is "
        "not getting closer to static",
        field<&S::relax, &RelaxSection::abortStagnantChecks>()},
+  };
+}
+
+// [analysis] and [fields]: what is measured of the final state.
+std::vector<ScenarioKey> analysisKeys() {
+  return {
       {"analysis.volume", KeyType::Text, "-", oneOf({"lattice", "voronoi"}), "\"lattice\"",
        "each grain's volume V^(i) in the stress (Eq. 3): \"lattice\" sqrt(3)/2 d0^2 "
        "(Luding's choice), \"voronoi\" its radical Voronoi cell (disks; ended one diameter "
@@ -388,7 +394,8 @@ std::vector<ScenarioKey> relaxKeys() {
 const std::vector<ScenarioKey>& scenarioKeys() {
   static const std::vector<ScenarioKey> keys = [] {
     std::vector<ScenarioKey> all;
-    for (auto&& section : {pileKeys(), contactKeys(), gravityKeys(), relaxKeys(), disorderKeys()}) {
+    for (auto&& section :
+         {pileKeys(), contactKeys(), gravityKeys(), relaxKeys(), analysisKeys(), disorderKeys()}) {
       all.insert(all.end(), section.begin(), section.end());
     }
     return all;
